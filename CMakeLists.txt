@@ -1,0 +1,53 @@
+cmake_minimum_required(VERSION 3.20)
+project(swsph VERSION 0.1.0 LANGUAGES CXX)
+
+# ---- build options ---------------------------------------------------------
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+option(SWSPH_NATIVE "Compile with -march=native (turn off for portable binaries)" ON)
+set(SWSPH_REAL "double" CACHE STRING "Scalar type of hot loops: float or double")
+set_property(CACHE SWSPH_REAL PROPERTY STRINGS float double)
+option(SWSPH_BUILD_TESTS "Build the doctest suite" ON)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+find_package(TBB REQUIRED)
+find_package(OpenMP REQUIRED)
+find_package(Eigen3 REQUIRED NO_MODULE)
+find_package(spdlog REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(tomlplusplus REQUIRED)
+if(SWSPH_BUILD_TESTS)
+  find_package(doctest REQUIRED)
+endif()
+
+# Common compile settings for every swsph target.
+add_library(swsph_options INTERFACE)
+target_compile_options(swsph_options INTERFACE -Wall -Wextra -Wpedantic
+  $<$<CONFIG:Release>:-O3>)
+if(SWSPH_NATIVE)
+  target_compile_options(swsph_options INTERFACE -march=native)
+endif()
+if(SWSPH_REAL STREQUAL "float")
+  target_compile_definitions(swsph_options INTERFACE SWSPH_REAL_FLOAT)
+elseif(NOT SWSPH_REAL STREQUAL "double")
+  message(FATAL_ERROR "SWSPH_REAL must be float or double, not '${SWSPH_REAL}'")
+endif()
+target_compile_definitions(swsph_options INTERFACE
+  SWSPH_BUILD_TYPE="${CMAKE_BUILD_TYPE}" SWSPH_NATIVE_FLAG=$<BOOL:${SWSPH_NATIVE}>)
+target_include_directories(swsph_options INTERFACE ${PROJECT_SOURCE_DIR})
+
+include(cmake/swsph_helpers.cmake)
+
+add_subdirectory(engine)
+add_subdirectory(systems)
+add_subdirectory(apps)
+
+if(SWSPH_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

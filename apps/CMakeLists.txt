@@ -1,0 +1,2 @@
+# Applications: the swsph command-line tool.
+add_subdirectory(swsph)

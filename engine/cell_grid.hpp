@@ -1,0 +1,68 @@
+#pragma once
+/// \file cell_grid.hpp
+/// Uniform cell binning (Cabana's linked cell list): a counting sort by cell key gives a permutation
+/// (`order`: particles listed cell by cell) and per-cell offsets. Computing the order is separate from
+/// applying it: the cell-sort system hands `order` to particle_store::reorder, the neighbour search walks
+/// cell ranges. Cells are square, at least the requested size, over the points' bounding box; no fixed-size
+/// per-cell arrays, and the cell count is capped near the point count so a stray particle cannot make the
+/// grid explode.
+
+#include <cmath>
+#include <cstdint>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "engine/parallel.hpp"
+#include "engine/real.hpp"
+
+namespace swsph::engine {
+
+/// A binned point set.
+class cell_grid {
+ public:
+  /// Bins the points (x[i], y[i]) into cells of side >= min_cell. `what` names the set in errors
+  /// (a non-finite coordinate is reported with the particle index).
+  void build(std::span<const real> x, std::span<const real> y, real min_cell, parallel& par,
+             const std::string& what = "particles");
+
+  /// Cell side.
+  real cell_size() const { return cell_; }
+  /// Cells along x and y.
+  int nx() const { return nx_; }
+  /// Cells along y (1 for 1-D data).
+  int ny() const { return ny_; }
+  /// Lower-left corner.
+  real x0() const { return x0_; }
+  /// Lower-left corner.
+  real y0() const { return y0_; }
+  /// Point indices, cell by cell (stable inside a cell).
+  std::span<const std::uint32_t> order() const { return order_; }
+  /// start[c] .. start[c+1] is cell c's range in order(); size nx*ny + 1.
+  std::span<const std::uint32_t> cell_start() const { return start_; }
+  /// Cell key (cy*nx + cx) of each point.
+  std::span<const std::uint32_t> keys() const { return key_; }
+
+  /// Calls f(j) for every binned point j in the 3x3 cells around (x, y) (which may lie outside the grid).
+  template <class F>
+  void for_each_candidate(real x, real y, F&& f) const {
+    if (order_.empty()) return;
+    const auto cx = static_cast<long>(std::floor((x - x0_) * inv_cell_));
+    const auto cy = static_cast<long>(std::floor((y - y0_) * inv_cell_));
+    const long xa = std::max(0L, cx - 1), xb = std::min<long>(nx_ - 1, cx + 1);
+    const long ya = std::max(0L, cy - 1), yb = std::min<long>(ny_ - 1, cy + 1);
+    if (xa > xb || ya > yb) return;
+    for (long r = ya; r <= yb; ++r) {
+      const std::uint32_t b = start_[static_cast<std::size_t>(r * nx_ + xa)];
+      const std::uint32_t e = start_[static_cast<std::size_t>(r * nx_ + xb + 1)];
+      for (std::uint32_t k = b; k < e; ++k) f(order_[k]);
+    }
+  }
+
+ private:
+  real x0_ = 0, y0_ = 0, cell_ = 1, inv_cell_ = 1;
+  int nx_ = 0, ny_ = 0;
+  std::vector<std::uint32_t> key_, order_, start_;
+};
+
+}  // namespace swsph::engine

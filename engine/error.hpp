@@ -1,0 +1,30 @@
+#pragma once
+/// \file error.hpp
+/// Exception types of the engine. Every message names the thing at fault (file, key, system, particle).
+
+#include <stdexcept>
+#include <string>
+
+namespace swsph::engine {
+
+/// Bad user input: a case file, a command-line value, a data file.
+struct input_error : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+/// A pipeline that cannot be scheduled: cycle, duplicate name, unknown `after` target.
+struct pipeline_error : std::logic_error {
+  using std::logic_error::logic_error;
+};
+
+/// A system touched a column or resource it did not declare.
+struct access_error : std::logic_error {
+  using std::logic_error::logic_error;
+};
+
+/// A missing or mistyped column, set or resource.
+struct lookup_error : std::logic_error {
+  using std::logic_error::logic_error;
+};
+
+}  // namespace swsph::engine

@@ -1,0 +1,174 @@
+#pragma once
+/// \file particle_store.hpp
+/// One particle set (fluid, virtual, open boundary, bed) as structure-of-arrays columns. Every structural
+/// operation (append, clone-row, erase, reorder) is applied to *every* registered column at once, typed
+/// (component tags) and runtime-named (plug-ins) alike, so no column can fall out of step with the ids.
+
+#include <cstdint>
+#include <memory>
+#include <span>
+#include <string>
+#include <string_view>
+#include <typeindex>
+#include <vector>
+
+#include "engine/component.hpp"
+#include "engine/error.hpp"
+
+namespace swsph::engine {
+
+/// Type-erased column: the operations the store applies to all columns.
+class column_base {
+ public:
+  virtual ~column_base() = default;
+  /// Column label (component label or plug-in name).
+  virtual const std::string& name() const = 0;
+  /// Element type, for checked typed access.
+  virtual std::type_index type() const = 0;
+  /// Number of rows.
+  virtual std::size_t size() const = 0;
+  /// Appends `n` value-initialised rows.
+  virtual void grow(std::size_t n) = 0;
+  /// Appends a copy of row `src`.
+  virtual void append_copy(std::size_t src) = 0;
+  /// new[k] = old[order[k]] for all k; `order` is a permutation of [0, size).
+  virtual void permute(std::span<const std::uint32_t> order) = 0;
+  /// Keeps rows with keep[i] != 0, preserving their order (swap-free compaction).
+  virtual void compact(std::span<const std::uint8_t> keep) = 0;
+  /// Bytes held (capacity), for memory reports.
+  virtual std::size_t bytes() const = 0;
+};
+
+/// Typed column with a scratch buffer reused by permute (no allocation once warm).
+template <class T>
+class column final : public column_base {
+ public:
+  explicit column(std::string name) : name_(std::move(name)) {}
+  const std::string& name() const override { return name_; }
+  std::type_index type() const override { return typeid(T); }
+  std::size_t size() const override { return values_.size(); }
+  void grow(std::size_t n) override { values_.resize(values_.size() + n); }
+  void append_copy(std::size_t src) override {
+    T v = values_.at(src);
+    values_.push_back(v);
+  }
+  void permute(std::span<const std::uint32_t> order) override {
+    scratch_.resize(values_.size());
+    for (std::size_t k = 0; k < order.size(); ++k) scratch_[k] = values_[order[k]];
+    values_.swap(scratch_);
+  }
+  void compact(std::span<const std::uint8_t> keep) override {
+    std::size_t w = 0;
+    for (std::size_t r = 0; r < values_.size(); ++r)
+      if (keep[r]) values_[w++] = values_[r];
+    values_.resize(w);
+  }
+  std::size_t bytes() const override { return (values_.capacity() + scratch_.capacity()) * sizeof(T); }
+  /// The values.
+  std::vector<T>& values() { return values_; }
+
+ private:
+  std::string name_;
+  std::vector<T> values_;
+  std::vector<T> scratch_;
+};
+
+/// Stable id of a particle, kept through reorder, erase and splitting (HOOMD's tag).
+using particle_id_t = std::uint64_t;
+
+/// The stable-id component every store has.
+struct particle_id {
+  using type = particle_id_t;
+  static constexpr std::string_view label = "particle_id";
+};
+
+/// A particle set: SoA columns, stable ids with a reverse map, and a structural epoch.
+class particle_store {
+ public:
+  /// Creates an empty set named `name` (used in access keys "name/column").
+  explicit particle_store(std::string name);
+
+  /// Set name.
+  const std::string& name() const { return name_; }
+  /// Number of particles.
+  std::size_t size() const { return size_; }
+  /// Bumped by every structural change (append, clone, erase, reorder).
+  std::uint64_t epoch() const { return epoch_; }
+
+  /// Registers the column of component C (no-op if present with the same type) and returns it.
+  template <component_tag C>
+  std::span<typename C::type> add() {
+    return add_column<typename C::type>(std::string(C::label));
+  }
+  /// Registers a runtime-named column of type T (plug-ins) and returns it.
+  template <class T>
+  std::span<T> add_column(const std::string& name) {
+    if (auto* c = find(name)) {
+      if (c->type() != typeid(T))
+        throw lookup_error("set '" + name_ + "': column '" + name + "' already exists with another type");
+      return static_cast<column<T>*>(c)->values();
+    }
+    auto c = std::make_unique<column<T>>(name);
+    c->grow(size_);
+    auto& v = c->values();
+    columns_.push_back(std::move(c));
+    return v;
+  }
+  /// Column of component C.
+  template <component_tag C>
+  std::span<typename C::type> get() {
+    return column_data<typename C::type>(C::label);
+  }
+  /// Column of component C (read-only).
+  template <component_tag C>
+  std::span<const typename C::type> get() const {
+    return const_cast<particle_store*>(this)->column_data<typename C::type>(C::label);
+  }
+  /// Runtime-named column; throws lookup_error naming the set and column if absent or mistyped.
+  template <class T>
+  std::span<T> column_data(std::string_view name) {
+    auto* c = find(name);
+    if (!c) throw lookup_error("set '" + name_ + "' has no column '" + std::string(name) + "'");
+    if (c->type() != typeid(T))
+      throw lookup_error("set '" + name_ + "': column '" + std::string(name) + "' has another type");
+    return static_cast<column<T>*>(c)->values();
+  }
+  /// Whether a column of that label exists.
+  bool has(std::string_view name) const { return const_cast<particle_store*>(this)->find(name) != nullptr; }
+  /// Labels of all columns, in registration order.
+  std::vector<std::string> column_names() const;
+  /// Bytes held by all columns and the id map.
+  std::size_t bytes() const;
+
+  /// Appends `n` value-initialised particles with fresh ids; returns the index of the first.
+  std::size_t append(std::size_t n);
+  /// Appends a copy of particle `src` (every column) with a fresh id; returns its index.
+  std::size_t clone_row(std::size_t src);
+  /// Removes particles with keep[i] == 0, keeping the order of the rest.
+  void erase(std::span<const std::uint8_t> keep);
+  /// Reorders every column: new row k holds old row order[k]. Throws if `order` is not a permutation.
+  void reorder(std::span<const std::uint32_t> order);
+
+  /// Stable ids, one per row.
+  std::span<const particle_id_t> ids() const;
+  /// Row of a particle id; throws lookup_error for an unknown or erased id.
+  std::size_t index_of(particle_id_t id) const;
+  /// Whether the id is alive in this set.
+  bool contains(particle_id_t id) const;
+  /// One past the largest id ever issued.
+  particle_id_t next_id() const { return next_id_; }
+
+ private:
+  column_base* find(std::string_view name);
+  void rebuild_reverse_map();
+
+  std::string name_;
+  std::size_t size_ = 0;
+  std::uint64_t epoch_ = 0;
+  particle_id_t next_id_ = 0;
+  std::vector<std::unique_ptr<column_base>> columns_;
+  std::vector<std::uint32_t> row_of_id_;  // UINT32_MAX = not alive
+  std::vector<std::uint8_t> seen_;        // scratch for permutation checks
+};
+
+}  // namespace swsph::engine

@@ -1,0 +1,24 @@
+#!/usr/bin/env bash
+# Installs the build dependencies from Debian's packages (idempotent) and configures + builds swsph into
+# build/. Extra CMake arguments are passed through, e.g. scripts/setup.sh -DSWSPH_REAL=float.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+packages=(cmake ninja-build g++ libtbb-dev libeigen3-dev libspdlog-dev doctest-dev libcli11-dev
+          libtomlplusplus-dev python3-numpy python3-matplotlib)
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if [ ${#missing[@]} -gt 0 ]; then
+  echo "setup: installing ${missing[*]}"
+  SUDO=""
+  [ "$(id -u)" -ne 0 ] && SUDO="sudo"
+  $SUDO apt-get update -qq
+  DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
+fi
+
+jobs=$(nproc 2>/dev/null || echo 2)
+cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release "$@"
+cmake --build build -j "$jobs"
+echo "setup: built build/apps/swsph"

@@ -1,0 +1,65 @@
+/// \file cell_sort.cpp
+/// Cell sort with count and displacement triggers.
+
+#include "systems/cell_sort/cell_sort.hpp"
+
+#include <algorithm>
+
+#include "components/particle.hpp"
+#include "engine/step_context.hpp"
+
+namespace swsph::systems {
+
+cell_sort::cell_sort(std::vector<std::string> sets, real support, cell_sort_policy policy)
+    : sets_(std::move(sets)), support_(support), policy_(policy), state_(sets_.size()), sorts_(sets_.size(), 0) {}
+
+void cell_sort::declare(engine::access& a) const {
+  for (const auto& s : sets_) a.structural(s);
+}
+
+void cell_sort::run(engine::step_context& ctx) {
+  using namespace components;
+  auto& par = ctx.par();
+  for (std::size_t k = 0; k < sets_.size(); ++k) {
+    if (!ctx.has_set(sets_[k])) continue;
+    auto& store = ctx.structural(sets_[k]);
+    auto& st = state_[k];
+    const std::size_t n = store.size();
+    if (n == 0) continue;
+    auto x = store.get<position_x>();
+    auto y = store.get<position_y>();
+    bool due = !st.sorted || store.epoch() != st.epoch;
+    ++st.steps_since;
+    if (!due && policy_.every_steps > 0 && st.steps_since >= policy_.every_steps) due = true;
+    if (!due && policy_.displacement_fraction > 0) {
+      const real lim = static_cast<real>(policy_.displacement_fraction) * st.cell;
+      const real d2 = engine::parallel_reduce(
+          par, n, real(0),
+          [&](std::size_t i) {
+            const real dx = x[i] - st.x0[i], dy = y[i] - st.y0[i];
+            return dx * dx + dy * dy;
+          },
+          [](real a, real b) { return std::max(a, b); });
+      due = d2 > lim * lim;
+    }
+    if (!due) continue;
+    real hmax = 0;
+    if (store.has(smoothing_length::label)) {
+      auto h = store.get<smoothing_length>();
+      hmax = engine::parallel_reduce(
+          par, n, real(0), [&](std::size_t i) { return h[i]; }, [](real a, real b) { return std::max(a, b); });
+    }
+    grid_.build(x, y, hmax > 0 ? support_ * hmax : real(1), par, "set '" + sets_[k] + "'");
+    store.reorder(grid_.order());
+    st.sorted = true;
+    st.epoch = store.epoch();
+    st.steps_since = 0;
+    st.cell = grid_.cell_size();
+    st.x0.assign(x.begin(), x.end());
+    st.y0.assign(y.begin(), y.end());
+    ++sorts_[k];
+    ctx.report("cell_sorts", 1.0);
+  }
+}
+
+}  // namespace swsph::systems

@@ -1,0 +1,57 @@
+#pragma once
+/// \file cell_sort.hpp
+/// System `cell_sort` — keeps particle stores in cell-sorted order so neighbour passes stream memory
+/// (AMReX ReorderParticles / LAMMPS Atom::sort). Computes the cell order with cell_grid (counting sort)
+/// and applies it to every column with particle_store::reorder.
+///
+/// Reads/writes: every column of the sorted sets (structural: a barrier).
+/// Phase: sort.   Timing group: R(t) (it is part of the search cost).
+/// Trigger, per set: first call; any structural change by another system since the last sort; every N
+/// steps (N = `every_steps`, 0 = never by count); or when some particle moved more than
+/// `displacement_fraction` of a cell since the last sort (0 = never by displacement).
+/// Equation: none (data layout only; results do not depend on it beyond round-off of summation order).
+
+#include <string>
+#include <vector>
+
+#include "engine/cell_grid.hpp"
+#include "engine/system.hpp"
+
+namespace swsph::systems {
+
+/// Re-sort policy.
+struct cell_sort_policy {
+  int every_steps = 20;              ///< re-sort every N steps (0: off)
+  double displacement_fraction = 0.5;  ///< re-sort when a particle moved this fraction of a cell (0: off)
+};
+
+/// The cell-sort system.
+class cell_sort final : public engine::system {
+ public:
+  /// Sorts `sets` with cells of side κ·max(h) (`support` = κ).
+  cell_sort(std::vector<std::string> sets, real support, cell_sort_policy policy);
+  std::string name() const override { return "cell_sort"; }
+  engine::phase phase() const override { return engine::phase::sort; }
+  engine::timing_group group() const override { return engine::timing_group::search; }
+  void declare(engine::access& a) const override;
+  void run(engine::step_context& ctx) override;
+  /// Number of sorts done per set (same order as the constructor's sets).
+  const std::vector<std::uint64_t>& sorts() const { return sorts_; }
+
+ private:
+  struct set_state {
+    bool sorted = false;
+    std::uint64_t epoch = 0;
+    int steps_since = 0;
+    real cell = 0;
+    std::vector<real> x0, y0;
+  };
+  std::vector<std::string> sets_;
+  real support_;
+  cell_sort_policy policy_;
+  std::vector<set_state> state_;
+  std::vector<std::uint64_t> sorts_;
+  engine::cell_grid grid_;
+};
+
+}  // namespace swsph::systems

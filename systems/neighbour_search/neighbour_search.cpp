@@ -1,0 +1,121 @@
+/// \file neighbour_search.cpp
+/// Cell-linked neighbour search with variable h (seed Algorithm 3; scheme.md §7).
+
+#include "systems/neighbour_search/neighbour_search.hpp"
+
+#include <algorithm>
+
+#include "components/neighbours.hpp"
+#include "components/particle.hpp"
+#include "engine/step_context.hpp"
+
+namespace swsph::systems {
+
+namespace {
+/// Sources per parallel block; each block keeps its own buffer between calls (no allocation once warm).
+constexpr std::size_t search_block = 512;
+
+real max_of(engine::parallel& par, std::span<const real> v) {
+  return engine::parallel_reduce(
+      par, v.size(), real(0), [&](std::size_t i) { return v[i]; }, [](real a, real b) { return std::max(a, b); });
+}
+}  // namespace
+
+void neighbour_builder::build(engine::parallel& par, const point_cloud& src, const point_cloud& tgt,
+                              search_criterion crit, real support, bool same_set, engine::neighbour_list& out,
+                              const std::string& what) {
+  const std::size_t n = src.x.size();
+  const real hs = (crit == search_criterion::target_h) ? real(0) : max_of(par, src.h);
+  const real ht = (crit == search_criterion::source_h) ? real(0) : max_of(par, tgt.h);
+  const real radius = support * std::max(hs, ht);
+  grid_.build(tgt.x, tgt.y, radius > 0 ? radius : real(1), par, what);
+
+  const std::size_t nblocks = (n + search_block - 1) / search_block;
+  if (blocks_.size() < nblocks) blocks_.resize(nblocks);
+  out.offset.resize(n + 1);
+  out.offset[0] = 0;
+  const real s2 = support * support;
+  par.for_range(nblocks, [&](std::size_t b0, std::size_t b1) {
+    for (std::size_t b = b0; b < b1; ++b) {
+      auto& buf = blocks_[b];
+      buf.clear();
+      const std::size_t last = std::min(n, (b + 1) * search_block);
+      for (std::size_t i = b * search_block; i < last; ++i) {
+        const real xi = src.x[i], yi = src.y[i];
+        const real hi = crit == search_criterion::target_h ? real(0) : src.h[i];
+        std::uint32_t count = 0;
+        grid_.for_each_candidate(xi, yi, [&](std::uint32_t j) {
+          if (same_set && j == i) return;
+          const real dx = xi - tgt.x[j], dy = yi - tgt.y[j];
+          const real r2 = dx * dx + dy * dy;
+          real h;
+          switch (crit) {
+            case search_criterion::symmetric: h = std::max(hi, tgt.h[j]); break;
+            case search_criterion::source_h: h = hi; break;
+            default: h = tgt.h[j]; break;
+          }
+          if (r2 < s2 * h * h) {
+            buf.push_back(j);
+            ++count;
+          }
+        });
+        out.offset[i + 1] = count;
+      }
+    }
+  });
+  for (std::size_t i = 0; i < n; ++i) out.offset[i + 1] += out.offset[i];
+  out.index.resize(out.offset[n]);
+  par.for_range(nblocks, [&](std::size_t b0, std::size_t b1) {
+    for (std::size_t b = b0; b < b1; ++b)
+      std::copy(blocks_[b].begin(), blocks_[b].end(), out.index.begin() + out.offset[b * search_block]);
+  });
+}
+
+neighbour_search::neighbour_search(std::string source, std::vector<search_target> targets, real support)
+    : source_(std::move(source)), targets_(std::move(targets)), support_(support), builders_(targets_.size()) {}
+
+std::vector<search_target> neighbour_search::standard_targets(bool with_virtual, bool with_open_boundary,
+                                                              bool with_bed) {
+  namespace s = components::sets;
+  namespace nb = components::neighbours;
+  std::vector<search_target> t{{std::string(s::fluid), std::string(nb::fluid_fluid), search_criterion::symmetric}};
+  if (with_virtual)
+    t.push_back({std::string(s::virtual_boundary), std::string(nb::fluid_virtual), search_criterion::source_h});
+  if (with_open_boundary)
+    t.push_back({std::string(s::open_boundary), std::string(nb::fluid_open_boundary), search_criterion::source_h});
+  if (with_bed) t.push_back({std::string(s::bed), std::string(nb::fluid_bed), search_criterion::target_h});
+  return t;
+}
+
+void neighbour_search::declare(engine::access& a) const {
+  using namespace components;
+  a.read<position_x>(source_).read<position_y>(source_).read<smoothing_length>(source_);
+  for (const auto& t : targets_) {
+    a.read<position_x>(t.set).read<position_y>(t.set);
+    if (t.criterion != search_criterion::source_h) a.read<smoothing_length>(t.set);
+    a.write_resource(t.resource);
+  }
+}
+
+void neighbour_search::attach(engine::world& w) {
+  for (const auto& t : targets_)
+    if (!w.has(t.resource)) w.emplace<engine::neighbour_list>(t.resource);
+}
+
+void neighbour_search::run(engine::step_context& ctx) {
+  using namespace components;
+  const point_cloud src{ctx.read<position_x>(source_), ctx.read<position_y>(source_),
+                        ctx.read<smoothing_length>(source_)};
+  std::size_t pairs = 0;
+  for (std::size_t k = 0; k < targets_.size(); ++k) {
+    const auto& t = targets_[k];
+    point_cloud tgt{ctx.read<position_x>(t.set), ctx.read<position_y>(t.set), {}};
+    if (t.criterion != search_criterion::source_h) tgt.h = ctx.read<smoothing_length>(t.set);
+    auto& list = ctx.write_resource<engine::neighbour_list>(t.resource);
+    builders_[k].build(ctx.par(), src, tgt, t.criterion, support_, t.set == source_, list, "set '" + t.set + "'");
+    pairs += list.pairs();
+  }
+  ctx.report("neighbour_pairs", static_cast<double>(pairs));
+}
+
+}  // namespace swsph::systems

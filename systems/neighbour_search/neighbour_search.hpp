@@ -1,0 +1,81 @@
+#pragma once
+/// \file neighbour_search.hpp
+/// System `neighbour_search` — the seed's Algorithm 3 (cell-linked search) over cell-sorted data, with
+/// variable smoothing length.
+///
+/// Reads:  <source>/position_x, position_y, smoothing_length; for each target its position_x, position_y
+///         (and smoothing_length where the criterion uses the target's h).
+/// Writes: one CSR neighbour list resource per target (components/neighbours.hpp).
+/// Phase:  neighbours.   Timing group: R(t).
+/// Criteria (kernel support convention: support radius = κ·h, κ the kernel's support factor, 2 for the cubic
+/// B-spline as in scheme.md §6.1/§7):
+///   symmetric  r_ij < κ·max(h_i, h_j)  (fluid-fluid: both gather and scatter halves of a pair are seen);
+///   source_h   r_ij < κ·h_i            (fluid-virtual, fluid-open boundary);
+///   target_h   r_ij < κ·h_j            (fluid-bed: the bed particle's own h, scheme.md §8).
+/// Cells are sized from the current maximum interaction radius, so the 3x3 stencil is exact; self pairs are
+/// excluded, coincident distinct particles are kept. Lists are built in parallel per fixed block of sources
+/// and are identical (including order) under every backend and thread count.
+
+#include <string>
+#include <vector>
+
+#include "engine/cell_grid.hpp"
+#include "engine/neighbour_list.hpp"
+#include "engine/system.hpp"
+
+namespace swsph::systems {
+
+/// Which smoothing length decides a pair.
+enum class search_criterion { symmetric, source_h, target_h };
+
+/// Positions (and h) of a point set, as spans.
+struct point_cloud {
+  std::span<const real> x;  ///< x coordinates
+  std::span<const real> y;  ///< y coordinates
+  std::span<const real> h;  ///< smoothing lengths (may be empty if the criterion does not use them)
+};
+
+/// The reusable search kernel (also used directly by tests and the search benchmark).
+class neighbour_builder {
+ public:
+  /// Builds `out` for sources `src` against targets `tgt`. `same_set` excludes i == j.
+  void build(engine::parallel& par, const point_cloud& src, const point_cloud& tgt, search_criterion crit,
+             real support, bool same_set, engine::neighbour_list& out, const std::string& what = "targets");
+  /// The target grid of the last build.
+  const engine::cell_grid& grid() const { return grid_; }
+
+ private:
+  engine::cell_grid grid_;
+  std::vector<std::vector<std::uint32_t>> blocks_;
+};
+
+/// One target of the search.
+struct search_target {
+  std::string set;            ///< target particle set
+  std::string resource;       ///< neighbour-list resource written
+  search_criterion criterion; ///< pair criterion
+};
+
+/// The neighbour-search system.
+class neighbour_search final : public engine::system {
+ public:
+  /// Searches from `source` to each target, with kernel support factor `support` (κ).
+  neighbour_search(std::string source, std::vector<search_target> targets, real support);
+  /// The standard fluid searches for the sets present: fluid-fluid always, plus virtual, open boundary, bed.
+  static std::vector<search_target> standard_targets(bool with_virtual, bool with_open_boundary, bool with_bed);
+
+  std::string name() const override { return "neighbour_search"; }
+  engine::phase phase() const override { return engine::phase::neighbours; }
+  engine::timing_group group() const override { return engine::timing_group::search; }
+  void declare(engine::access& a) const override;
+  void attach(engine::world& w) override;
+  void run(engine::step_context& ctx) override;
+
+ private:
+  std::string source_;
+  std::vector<search_target> targets_;
+  real support_;
+  std::vector<neighbour_builder> builders_;
+};
+
+}  // namespace swsph::systems

@@ -1,0 +1,115 @@
+// Proves that append, clone-row, erase and reorder keep every column (typed and a runtime plug-in column)
+// consistent with the stable particle ids and their reverse map.
+#include <doctest/doctest.h>
+
+#include <algorithm>
+#include <numeric>
+#include <random>
+
+#include "components/particle.hpp"
+#include "engine/particle_store.hpp"
+
+using namespace swsph;
+using engine::particle_store;
+
+namespace {
+// Fill columns with functions of the id so consistency can be checked after any structural change.
+void fill(particle_store& s) {
+  auto id = s.ids();
+  auto x = s.get<components::position_x>();
+  auto c = s.column_data<float>("plugin_concentration");
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    x[i] = static_cast<real>(id[i]) * 2 + 1;
+    c[i] = static_cast<float>(id[i]) * 0.5f;
+  }
+}
+void check_consistent(const particle_store& s) {
+  auto id = s.ids();
+  auto x = s.get<components::position_x>();
+  auto c = const_cast<particle_store&>(s).column_data<float>("plugin_concentration");
+  REQUIRE(x.size() == s.size());
+  REQUIRE(c.size() == s.size());
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    CHECK(x[i] == static_cast<real>(id[i]) * 2 + 1);
+    CHECK(c[i] == static_cast<float>(id[i]) * 0.5f);
+    CHECK(s.index_of(id[i]) == i);
+  }
+}
+}  // namespace
+
+TEST_CASE("append gives fresh ids, columns added later are sized") {
+  particle_store s("fluid");
+  s.add<components::position_x>();
+  CHECK(s.append(5) == 0);
+  CHECK(s.append(3) == 5);
+  CHECK(s.size() == 8);
+  s.add_column<float>("plugin_concentration");  // a plug-in column registered after particles exist
+  CHECK(s.column_data<float>("plugin_concentration").size() == 8);
+  for (std::size_t i = 0; i < 8; ++i) CHECK(s.ids()[i] == i);
+  fill(s);
+  check_consistent(s);
+}
+
+TEST_CASE("reorder applies one permutation to every column") {
+  particle_store s("fluid");
+  s.add<components::position_x>();
+  s.add_column<float>("plugin_concentration");
+  s.append(200);
+  fill(s);
+  std::vector<std::uint32_t> perm(200);
+  std::iota(perm.begin(), perm.end(), 0u);
+  std::mt19937 rng(7);
+  std::shuffle(perm.begin(), perm.end(), rng);
+  const auto e0 = s.epoch();
+  s.reorder(perm);
+  CHECK(s.epoch() > e0);
+  for (std::size_t k = 0; k < 200; ++k) CHECK(s.ids()[k] == perm[k]);
+  check_consistent(s);
+  std::vector<std::uint32_t> bad(200, 0);
+  CHECK_THROWS_AS(s.reorder(bad), engine::lookup_error);
+  CHECK_THROWS_AS(s.reorder(std::vector<std::uint32_t>(3, 0)), engine::lookup_error);
+}
+
+TEST_CASE("clone_row copies every column under a new id") {
+  particle_store s("fluid");
+  s.add<components::position_x>();
+  s.add_column<float>("plugin_concentration");
+  s.append(4);
+  fill(s);
+  const auto row = s.clone_row(2);
+  CHECK(row == 4);
+  CHECK(s.ids()[row] == 4);
+  CHECK(s.get<components::position_x>()[row] == s.get<components::position_x>()[2]);
+  CHECK(s.column_data<float>("plugin_concentration")[row] == s.column_data<float>("plugin_concentration")[2]);
+  CHECK(s.index_of(4) == 4);
+  CHECK_THROWS_AS(s.clone_row(99), engine::lookup_error);
+}
+
+TEST_CASE("erase compacts without swapping and forgets erased ids") {
+  particle_store s("fluid");
+  s.add<components::position_x>();
+  s.add_column<float>("plugin_concentration");
+  s.append(10);
+  fill(s);
+  std::vector<std::uint8_t> keep(10, 1);
+  keep[0] = keep[3] = keep[9] = 0;
+  s.erase(keep);
+  REQUIRE(s.size() == 7);
+  const std::vector<engine::particle_id_t> expect{1, 2, 4, 5, 6, 7, 8};
+  for (std::size_t i = 0; i < 7; ++i) CHECK(s.ids()[i] == expect[i]);  // order kept
+  check_consistent(s);
+  CHECK_FALSE(s.contains(3));
+  CHECK_THROWS_AS((void)s.index_of(3), engine::lookup_error);
+  // New ids never reuse erased ones.
+  CHECK(s.ids()[s.append(1)] == 10);
+}
+
+TEST_CASE("typed access is checked") {
+  particle_store s("bed");
+  s.add<components::position_x>();
+  CHECK_THROWS_AS(s.column_data<float>("position_x"), engine::lookup_error);
+  CHECK_THROWS_AS(s.column_data<real>("nope"), engine::lookup_error);
+  CHECK_THROWS_AS(s.add_column<int>("position_x"), engine::lookup_error);
+  CHECK(s.has("particle_id"));
+  CHECK(s.column_names().size() == 2);
+}

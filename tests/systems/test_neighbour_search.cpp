@@ -1,0 +1,165 @@
+// Proves that the cell-linked neighbour search returns exactly the brute-force pair sets, for every
+// criterion (symmetric max-h, source h, target h), on random 1-D and 2-D clouds with widely varying h,
+// empty cells, particles on cell boundaries, one particle and zero particles, under every backend; and that
+// the system writes the lists it declares.
+#include <doctest/doctest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <random>
+#include <set>
+
+#include "components/neighbours.hpp"
+#include "components/particle.hpp"
+#include "engine/scheduler.hpp"
+#include "systems/neighbour_search/neighbour_search.hpp"
+#include "test_support.hpp"
+
+using namespace swsph;
+using systems::search_criterion;
+
+namespace {
+struct cloud {
+  std::vector<real> x, y, h;
+  systems::point_cloud view() const { return {x, y, h}; }
+};
+
+cloud random_cloud(std::size_t n, int dim, double hmin, double hmax, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> u(0, 1);
+  cloud c;
+  for (std::size_t i = 0; i < n; ++i) {
+    // Clustered: two blobs with a gap, so many cells are empty.
+    const double side = u(rng) < 0.5 ? 0.0 : 3.0;
+    c.x.push_back(static_cast<real>(side + u(rng)));
+    c.y.push_back(dim == 2 ? static_cast<real>(u(rng)) : real(0));
+    c.h.push_back(static_cast<real>(hmin * std::pow(hmax / hmin, u(rng))));  // log-uniform
+  }
+  return c;
+}
+
+cloud lattice_on_boundaries(int m, real spacing, real h) {
+  // With all h equal, cells have side 2h = spacing: points sit exactly on cell boundaries.
+  cloud c;
+  for (int i = 0; i < m; ++i)
+    for (int j = 0; j < m; ++j) {
+      c.x.push_back(spacing * static_cast<real>(i));
+      c.y.push_back(spacing * static_cast<real>(j));
+      c.h.push_back(h);
+    }
+  return c;
+}
+
+using pair_set = std::set<std::pair<std::uint32_t, std::uint32_t>>;
+
+pair_set brute(const cloud& s, const cloud& t, search_criterion c, real k, bool same) {
+  pair_set out;
+  for (std::uint32_t i = 0; i < s.x.size(); ++i)
+    for (std::uint32_t j = 0; j < t.x.size(); ++j) {
+      if (same && i == j) continue;
+      const real dx = s.x[i] - t.x[j], dy = s.y[i] - t.y[j];
+      const real r2 = dx * dx + dy * dy;
+      const real h = c == search_criterion::symmetric ? std::max(s.h[i], t.h[j])
+                     : c == search_criterion::source_h ? s.h[i]
+                                                        : t.h[j];
+      if (r2 < k * k * h * h) out.emplace(i, j);
+    }
+  return out;
+}
+
+pair_set listed(const engine::neighbour_list& nl) {
+  pair_set out;
+  for (std::uint32_t i = 0; i < nl.sources(); ++i)
+    for (auto j : nl.of(i)) CHECK(out.emplace(i, j).second);  // no duplicates
+  return out;
+}
+
+void check_all(const cloud& s, const cloud& t, bool same) {
+  for (auto b : test::all_backends()) {
+    auto par = engine::make_parallel(b, test::test_threads());
+    for (auto c : {search_criterion::symmetric, search_criterion::source_h, search_criterion::target_h}) {
+      CAPTURE(engine::backend_name(b));
+      CAPTURE(static_cast<int>(c));
+      systems::neighbour_builder nb;
+      engine::neighbour_list nl;
+      nb.build(*par, s.view(), t.view(), c, real(2), same, nl);
+      REQUIRE(nl.sources() == s.x.size());
+      CHECK(listed(nl) == brute(s, t, c, real(2), same));
+    }
+  }
+}
+}  // namespace
+
+TEST_CASE("2-D random cloud with very different h matches brute force") {
+  const auto c = random_cloud(1500, 2, 0.002, 0.2, 3);
+  check_all(c, c, true);
+}
+
+TEST_CASE("1-D random cloud matches brute force") {
+  const auto c = random_cloud(1200, 1, 0.001, 0.05, 5);
+  check_all(c, c, true);
+}
+
+TEST_CASE("particles exactly on cell boundaries") {
+  const auto c = lattice_on_boundaries(30, real(0.5), real(0.25));
+  check_all(c, c, true);
+}
+
+TEST_CASE("cross-set search (fluid to bed-like targets)") {
+  const auto s = random_cloud(700, 2, 0.01, 0.05, 8);
+  const auto t = random_cloud(900, 2, 0.03, 0.3, 9);
+  check_all(s, t, false);
+}
+
+TEST_CASE("one particle, zero particles, coincident particles") {
+  cloud one;
+  one.x = {1};
+  one.y = {2};
+  one.h = {0.1f};
+  check_all(one, one, true);
+  cloud none;
+  check_all(none, none, true);
+  check_all(none, one, false);
+  check_all(one, none, false);
+  cloud twin;
+  twin.x = {1, 1, 1};
+  twin.y = {2, 2, 2.5};
+  twin.h = {0.1f, 0.1f, 0.1f};
+  check_all(twin, twin, true);  // coincident distinct particles are neighbours
+}
+
+TEST_CASE("the system writes every declared list") {
+  using namespace components;
+  for (auto b : test::all_backends()) {
+    engine::world w;
+    auto fill = [](engine::particle_store& st, const cloud& c) {
+      st.add<position_x>();
+      st.add<position_y>();
+      st.add<smoothing_length>();
+      st.append(c.x.size());
+      std::copy(c.x.begin(), c.x.end(), st.get<position_x>().begin());
+      std::copy(c.y.begin(), c.y.end(), st.get<position_y>().begin());
+      std::copy(c.h.begin(), c.h.end(), st.get<smoothing_length>().begin());
+    };
+    const auto f = random_cloud(800, 2, 0.01, 0.04, 11);
+    const auto v = random_cloud(300, 2, 0.01, 0.01, 12);
+    const auto bd = random_cloud(500, 2, 0.02, 0.02, 13);
+    fill(w.add_set("fluid"), f);
+    fill(w.add_set("virtual"), v);
+    fill(w.add_set("bed"), bd);
+    engine::pipeline p;
+    p.emplace<systems::neighbour_search>("fluid", systems::neighbour_search::standard_targets(true, false, true),
+                                         real(2));
+    p.build();
+    for (auto& n : p.nodes()) n.sys->attach(w);
+    auto s = engine::make_scheduler(b, test::test_threads());
+    s->prepare(p);
+    s->run_step(w);
+    CHECK(listed(w.get<engine::neighbour_list>(neighbours::fluid_fluid)) ==
+          brute(f, f, search_criterion::symmetric, 2, true));
+    CHECK(listed(w.get<engine::neighbour_list>(neighbours::fluid_virtual)) ==
+          brute(f, v, search_criterion::source_h, 2, false));
+    CHECK(listed(w.get<engine::neighbour_list>(neighbours::fluid_bed)) ==
+          brute(f, bd, search_criterion::target_h, 2, false));
+  }
+}

@@ -1,0 +1,1 @@
+# tests of the command-line app
