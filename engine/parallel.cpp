@@ -30,14 +30,11 @@ std::string_view backend_name(backend_kind k) {
 
 namespace {
 
-/// Below this many items a loop runs on the calling thread (a parallel region costs more).
-constexpr std::size_t min_parallel_items = 256;
-
 class serial_parallel final : public parallel {
  public:
   std::string_view name() const override { return "serial"; }
   int threads() const override { return 1; }
-  void for_range(std::size_t n, const std::function<void(std::size_t, std::size_t)>& f) override {
+  void for_range(std::size_t n, std::size_t, const std::function<void(std::size_t, std::size_t)>& f) override {
     if (n) f(0, n);
   }
 };
@@ -47,9 +44,10 @@ class openmp_parallel final : public parallel {
   explicit openmp_parallel(int threads) : threads_(threads) {}
   std::string_view name() const override { return "openmp"; }
   int threads() const override { return threads_; }
-  void for_range(std::size_t n, const std::function<void(std::size_t, std::size_t)>& f) override {
+  void for_range(std::size_t n, std::size_t grain,
+                 const std::function<void(std::size_t, std::size_t)>& f) override {
     if (n == 0) return;
-    if (threads_ == 1 || n < min_parallel_items || omp_in_parallel()) {
+    if (threads_ == 1 || n < 2 * grain || omp_in_parallel()) {
       f(0, n);
       return;
     }
@@ -72,15 +70,16 @@ class tbb_parallel final : public parallel {
   explicit tbb_parallel(int threads) : threads_(threads), arena_(threads) {}
   std::string_view name() const override { return "tbb"; }
   int threads() const override { return threads_; }
-  void for_range(std::size_t n, const std::function<void(std::size_t, std::size_t)>& f) override {
+  void for_range(std::size_t n, std::size_t grain,
+                 const std::function<void(std::size_t, std::size_t)>& f) override {
     if (n == 0) return;
-    if (threads_ == 1 || n < min_parallel_items) {
+    if (threads_ == 1 || n < 2 * grain) {
       f(0, n);
       return;
     }
-    const std::size_t grain = std::max<std::size_t>(64, n / (16 * static_cast<std::size_t>(threads_)));
+    const std::size_t chunk = std::max<std::size_t>(grain, n / (8 * static_cast<std::size_t>(threads_)));
     arena_.execute([&] {
-      tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, grain),
+      tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, chunk),
                         [&](const tbb::blocked_range<std::size_t>& r) { f(r.begin(), r.end()); });
     });
   }

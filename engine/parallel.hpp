@@ -30,8 +30,10 @@ class parallel {
   virtual std::string_view name() const = 0;
   /// Worker threads used.
   virtual int threads() const = 0;
-  /// Runs `f` over disjoint chunks covering [0, n); returns when all are done.
-  virtual void for_range(std::size_t n, const std::function<void(std::size_t, std::size_t)>& f) = 0;
+  /// Runs `f` over disjoint chunks covering [0, n); returns when all are done. `grain` is the smallest
+  /// worthwhile chunk: loops of fewer than 2·grain items run on the calling thread.
+  virtual void for_range(std::size_t n, std::size_t grain,
+                         const std::function<void(std::size_t, std::size_t)>& f) = 0;
   /// Runs `f` inside this backend's thread pool (TBB: its arena), so tasks spawned by `f` use it.
   virtual void execute(const std::function<void()>& f) { f(); }
 };
@@ -39,10 +41,13 @@ class parallel {
 /// Creates the executor of a backend with `threads` workers (threads >= 1).
 std::unique_ptr<parallel> make_parallel(backend_kind kind, int threads);
 
+/// Default grain of per-particle loops.
+inline constexpr std::size_t particle_grain = 128;
+
 /// Calls f(i) for every i in [0, n), in parallel.
 template <class F>
 void parallel_for(parallel& p, std::size_t n, F&& f) {
-  p.for_range(n, [&](std::size_t b, std::size_t e) {
+  p.for_range(n, particle_grain, [&](std::size_t b, std::size_t e) {
     for (std::size_t i = b; i < e; ++i) f(i);
   });
 }
@@ -56,7 +61,7 @@ template <class T, class Map, class Combine>
 T parallel_reduce(parallel& p, std::size_t n, T init, Map&& map, Combine&& combine) {
   const std::size_t blocks = (n + reduce_block - 1) / reduce_block;
   std::vector<T> partial(blocks, init);
-  p.for_range(blocks, [&](std::size_t b, std::size_t e) {
+  p.for_range(blocks, 1, [&](std::size_t b, std::size_t e) {
     for (std::size_t k = b; k < e; ++k) {
       T acc = init;
       const std::size_t last = std::min(n, (k + 1) * reduce_block);

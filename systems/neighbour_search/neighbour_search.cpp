@@ -35,7 +35,7 @@ void neighbour_builder::build(engine::parallel& par, const point_cloud& src, con
   out.offset.resize(n + 1);
   out.offset[0] = 0;
   const real s2 = support * support;
-  par.for_range(nblocks, [&](std::size_t b0, std::size_t b1) {
+  par.for_range(nblocks, 1, [&](std::size_t b0, std::size_t b1) {
     for (std::size_t b = b0; b < b1; ++b) {
       auto& buf = blocks_[b];
       buf.clear();
@@ -65,7 +65,7 @@ void neighbour_builder::build(engine::parallel& par, const point_cloud& src, con
   });
   for (std::size_t i = 0; i < n; ++i) out.offset[i + 1] += out.offset[i];
   out.index.resize(out.offset[n]);
-  par.for_range(nblocks, [&](std::size_t b0, std::size_t b1) {
+  par.for_range(nblocks, 1, [&](std::size_t b0, std::size_t b1) {
     for (std::size_t b = b0; b < b1; ++b)
       std::copy(blocks_[b].begin(), blocks_[b].end(), out.index.begin() + out.offset[b * search_block]);
   });
