@@ -1,8 +1,11 @@
 #pragma once
 /// \file phase.hpp
 /// Coarse phases of a step (flecs-style): a system says *where* it runs; edges inside and across phases
-/// come from its declared accesses. One step goes: prepare, sort, neighbours, bed, depth, gradients,
-/// fluxes, sources, timestep, integrate, topology, output.
+/// come from its declared accesses. The order follows the scheme's step (scheme.md §14): forces at x^n,
+/// time step, leap-frog to x^{n+1}, topology changes, then everything that makes the state at t^{n+1}
+/// consistent (sort, neighbours, bed, depth, gradients) and output of that consistent state:
+/// prepare, fluxes, sources, timestep, integrate, topology, sort, neighbours, bed, depth, gradients, output.
+/// The initialisation pass (scheme.md §5.6) runs the phases sort..gradients once before the first step.
 
 #include <array>
 #include <string_view>
@@ -12,16 +15,16 @@ namespace swsph::engine {
 /// The phases, in execution order.
 enum class phase : int {
   prepare,     ///< boundary tables, bookkeeping
+  fluxes,      ///< internal forces, continuity rate (at x^n)
+  sources,     ///< slope, curvature, friction, plug-in sources
+  timestep,    ///< CFL reduction
+  integrate,   ///< leap-frog kick and drift
+  topology,    ///< splitting, open-boundary creation/deletion (structural)
   sort,        ///< cell sort of the stores (structural)
   neighbours,  ///< neighbour lists
   bed,         ///< bed interpolation at fluid particles
-  depth,       ///< depth / smoothing length (Newton-Raphson)
-  gradients,   ///< corrected gradients, alpha
-  fluxes,      ///< internal forces, continuity rate
-  sources,     ///< slope, curvature, friction, plug-in sources
-  timestep,    ///< CFL reduction
-  integrate,   ///< leap-frog
-  topology,    ///< splitting, open-boundary creation/deletion (structural)
+  depth,       ///< depth / smoothing length (predictor + Newton-Raphson)
+  gradients,   ///< alpha, correction matrix, corrected gradients
   output,      ///< probes, files
 };
 
@@ -31,8 +34,8 @@ inline constexpr int phase_count = 12;
 /// Snake-case name of a phase.
 constexpr std::string_view phase_name(phase p) {
   constexpr std::array<std::string_view, phase_count> names = {
-      "prepare", "sort", "neighbours", "bed", "depth", "gradients", "fluxes",
-      "sources", "timestep", "integrate", "topology", "output"};
+      "prepare", "fluxes", "sources", "timestep", "integrate", "topology",
+      "sort",    "neighbours", "bed", "depth", "gradients", "output"};
   return names[static_cast<int>(p)];
 }
 

@@ -47,7 +47,7 @@ edge_set edges_of(const engine::pipeline& p) {
 TEST_CASE("edges follow writer/reader rules exactly") {
   engine::pipeline p;
   // Added out of phase order on purpose: the pipeline orders by phase.
-  p.emplace<toy>("d", phase::fluxes, std::vector<std::string>{}, std::vector<std::string>{"x"});
+  p.emplace<toy>("d", phase::gradients, std::vector<std::string>{}, std::vector<std::string>{"x"});
   p.emplace<toy>("a", phase::prepare, std::vector<std::string>{}, std::vector<std::string>{"x"});
   p.emplace<toy>("b", phase::depth, std::vector<std::string>{"x"}, std::vector<std::string>{"y"});
   p.emplace<toy>("c", phase::depth, std::vector<std::string>{"x"}, std::vector<std::string>{});
@@ -65,7 +65,7 @@ TEST_CASE("edges follow writer/reader rules exactly") {
   const auto dot = p.dump_dot();
   CHECK(dot.find("label=\"x\"") != std::string::npos);
   CHECK(dot.find("label=\"y\"") != std::string::npos);
-  CHECK(p.describe().find("d [fluxes, other] after a, b, c") != std::string::npos);
+  CHECK(p.describe().find("d [gradients, other] after a, b, c") != std::string::npos);
 }
 
 TEST_CASE("structural systems are barriers") {
@@ -79,9 +79,11 @@ TEST_CASE("structural systems are barriers") {
   p.emplace<toy>("after1", phase::neighbours, std::vector<std::string>{"x"}, std::vector<std::string>{});
   p.emplace<toy>("after2", phase::output, std::vector<std::string>{"x"}, std::vector<std::string>{});
   p.build();
-  const edge_set expect{{"before1", "sort", "barrier:fluid"}, {"before2", "sort", "barrier:fluid"},
-                        {"sort", "after1", "barrier:fluid"},   {"after1", "split", "barrier:fluid"},
-                        {"split", "after2", "barrier:fluid"}};
+  // Order: before1, before2 | split | sort | after1, after2 — consecutive barriers chain, resource edges
+  // do not cross a barrier (they are implied by it).
+  const edge_set expect{{"before1", "split", "barrier:fluid"}, {"before2", "split", "barrier:fluid"},
+                        {"split", "sort", "barrier:fluid"},    {"sort", "after1", "barrier:fluid"},
+                        {"sort", "after2", "barrier:fluid"}};
   CHECK(edges_of(p) == expect);
 }
 

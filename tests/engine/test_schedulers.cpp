@@ -67,7 +67,7 @@ struct move final : engine::system {
     auto id = ctx.read<engine::particle_id>("fluid");
     const real total = engine::parallel_reduce(
         ctx.par(), s.size(), real(0), [&](std::size_t i) { return s[i]; }, [](real a, real b) { return a + b; });
-    const real scale = real(0.01) * static_cast<real>(s.size()) / total;
+    const real scale = total > 0 ? real(0.01) * static_cast<real>(s.size()) / total : real(0);
     engine::parallel_for(ctx.par(), x.size(), [&](std::size_t i) {
       x[i] += scale * std::sin(real(3) * y[i]) * s[i];
       y[i] += scale * std::cos(real(2) * x[i]);
