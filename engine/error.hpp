@@ -12,6 +12,11 @@ struct input_error : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+/// The simulation reached an invalid state (NaN, negative depth); the message names particle, step, time.
+struct simulation_error : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
 /// A pipeline that cannot be scheduled: cycle, duplicate name, unknown `after` target.
 struct pipeline_error : std::logic_error {
   using std::logic_error::logic_error;

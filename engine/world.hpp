@@ -3,6 +3,7 @@
 /// Everything a pipeline works on: named particle sets, named typed resources (neighbour lists, grids,
 /// parameters), the command buffer and the simulation clock.
 
+#include <limits>
 #include <map>
 #include <memory>
 #include <string>
@@ -21,6 +22,7 @@ struct sim_clock {
   double dt = 0.0;       ///< Δt^n
   double dt_prev = 0.0;  ///< Δt^{n-1}
   std::uint64_t step = 0;
+  double next_stop = std::numeric_limits<double>::infinity();  ///< next output/end time steps must land on
 };
 
 /// Particle sets, resources, commands and clock.

@@ -1,10 +1,20 @@
 # Physics and bookkeeping systems, one folder per stage.
 add_library(swsph_systems STATIC
   analytic/dam_break_solutions.cpp
+  bed_interpolation/bed_interpolation.cpp
   cell_sort/cell_sort.cpp
   commands/apply_commands.cpp
+  depth_newton/depth_newton.cpp
+  fluxes/internal_forces.cpp
+  gradients/gradients.cpp
+  integration/leapfrog.cpp
   kernels/kernels.cpp
   neighbour_search/neighbour_search.cpp
   setup/case_file.cpp
-  setup/initial_particles.cpp)
-target_link_libraries(swsph_systems PUBLIC swsph_engine tomlplusplus::tomlplusplus spdlog::spdlog)
+  setup/initial_particles.cpp
+  solver/simulation.cpp
+  solver/solver_settings.cpp
+  sources/bed_sources.cpp
+  timestep/cfl_timestep.cpp
+  validation/case_metrics.cpp)
+target_link_libraries(swsph_systems PUBLIC swsph_engine Eigen3::Eigen tomlplusplus::tomlplusplus spdlog::spdlog)

@@ -1,9 +1,10 @@
 /// \file main.cpp
 /// `swsph`: run a case, describe the build, benchmark the neighbour search.
-///   swsph run CASE [--out DIR] [--steps N] [--threads N] [--backend serial|openmp|tbb] [--set k=v]...
+///   swsph run CASE [--out DIR] [--threads N] [--backend serial|openmp|tbb] [--set k=v]... [--quiet]
 ///   swsph info [--case CASE]
 ///   swsph bench-search [--sizes 1e4,1e5,1e6] [--threads 1,2] [--backend openmp,tbb] [--out FILE]
 /// Bad input (missing case, unknown backend, --threads 0, malformed case) -> message naming it, exit 2.
+/// A run that reaches an invalid state (NaN) -> message naming particle, step and time, outputs kept, exit 3.
 
 #include <CLI/CLI.hpp>
 #include <spdlog/spdlog.h>
@@ -15,7 +16,6 @@
 #include <fstream>
 #include <thread>
 
-#include "apps/swsph/builtin_systems.hpp"
 #include "apps/swsph/search_benchmark.hpp"
 #include "components/neighbours.hpp"
 #include "engine/error.hpp"
@@ -24,6 +24,8 @@
 #include "engine/real.hpp"
 #include "engine/scheduler.hpp"
 #include "systems/setup/initial_particles.hpp"
+#include "systems/solver/simulation.hpp"
+#include "systems/validation/case_metrics.hpp"
 
 namespace {
 
@@ -53,53 +55,75 @@ std::vector<std::string> split_list(const std::string& s) {
   return out;
 }
 
-int cmd_run(const std::string& case_path, const std::string& out_dir, int steps, const common_options& o,
-            const std::vector<std::string>& sets, const std::string& trace) {
+int cmd_run(const std::string& case_path, std::string out_dir, const common_options& o,
+            const std::vector<std::string>& sets, const std::string& trace, bool quiet) {
   const auto backend = engine::backend_from_name(o.backend);
   const int threads = resolved_threads(o.threads);
   const auto cfg = systems::load_case(case_path, sets);
-  if (!out_dir.empty()) {
+  if (out_dir.empty()) out_dir = "out/" + cfg.name;
+  {
     std::error_code ec;
     std::filesystem::create_directories(out_dir, ec);
     if (ec) throw engine::input_error("cannot create output directory '" + out_dir + "': " + ec.message());
+    std::ofstream probe(out_dir + "/.write_test");
+    if (!probe) throw engine::input_error("output directory '" + out_dir + "' is not writable");
+    probe.close();
+    std::filesystem::remove(out_dir + "/.write_test", ec);
   }
-  engine::world w;
-  systems::generate_fluid(cfg, w.add_set("fluid"));
   engine::system_registry reg;
-  apps::register_builtin_systems(reg);
-  auto p = apps::make_case_pipeline(cfg, reg);
-  for (auto& n : p.nodes()) n.sys->attach(w);
-  spdlog::info("case '{}' ({}), {}-D, {} fluid particles, kernel {}", cfg.name, cfg.path, cfg.dimension,
-               w.set("fluid").size(), cfg.kernel);
-  spdlog::info("resolved schedule:\n{}", p.describe());
-  spdlog::warn(
-      "the SPH-SWE solver systems are not part of this build yet: 'run' executes the cell sort and the "
-      "neighbour search on the case's initial particles only ({} steps); no physics is advanced",
-      steps);
-  auto sched = engine::make_scheduler(backend, threads);
-  sched->prepare(p);
-  engine::profiler prof;
-  prof.enable_trace(!trace.empty());
-  sched->add_observer(&prof);
-  for (int k = 0; k < steps; ++k) sched->run_step(w);
-  const auto& nl = w.get<engine::neighbour_list>(components::neighbours::fluid_fluid);
-  const double per = w.set("fluid").size() ? static_cast<double>(nl.pairs()) / w.set("fluid").size() : 0.0;
-  spdlog::info("backend {} with {} thread(s): {} directed fluid-fluid pairs ({:.2f} per particle)",
-               sched->name(), sched->threads(), nl.pairs(), per);
-  std::printf("%s", prof.table().c_str());
-  if (!trace.empty()) prof.write_chrome_trace(trace);
-  if (!out_dir.empty()) {
+  systems::register_solver_systems(reg);
+  systems::simulation sim(cfg, backend, threads, reg);
+  sim.initialise();
+  sim.profiler().enable_trace(!trace.empty());
+  spdlog::info("case '{}' ({}), {}-D, {} fluid particles, kernel {}, stabiliser {}{}, backend {} x {}", cfg.name,
+               cfg.path, cfg.dimension, sim.fluid_count(), cfg.kernel, cfg.stabiliser, cfg.muscl ? " + MUSCL" : "",
+               sim.scheduler().name(), sim.scheduler().threads());
+  spdlog::info("resolved schedule:\n{}", sim.step_pipeline().describe());
+  {
     std::ofstream dot(out_dir + "/pipeline.dot");
-    dot << p.dump_dot();
-    std::ofstream js(out_dir + "/search_summary.json");
-    js << "{\"case\":\"" << cfg.name << "\",\"fluid_particles\":" << w.set("fluid").size()
-       << ",\"fluid_fluid_pairs\":" << nl.pairs() << ",\"steps\":" << steps
-       << ",\"seconds_per_step\":" << (prof.steps() ? prof.step_total_s() / prof.steps() : 0.0)
-       << ",\"solver\":\"not yet implemented (search only)\"}\n";
-    if (!dot || !js) throw engine::input_error("cannot write into output directory '" + out_dir + "'");
-    spdlog::info("wrote {}/pipeline.dot and {}/search_summary.json", out_dir, out_dir);
+    dot << sim.step_pipeline().dump_dot();
   }
-  return 0;
+  systems::case_metrics metrics(cfg, out_dir);
+  metrics.observe(sim, 0.0, false);
+  const auto stops = systems::output_stops(cfg);
+  const auto t0 = std::chrono::steady_clock::now();
+  std::uint64_t particle_steps = 0;
+  int exit_code = 0;
+  try {
+    for (std::size_t k = 0; k < stops.size(); ++k) {
+      const auto steps_before = sim.world().clock().step;
+      const auto n = sim.fluid_count();
+      sim.advance_to(stops[k]);
+      particle_steps += (sim.world().clock().step - steps_before) * n;
+      metrics.observe(sim, stops[k], k + 1 == stops.size());
+      const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      if (!quiet)
+        spdlog::info("t = {:.4g} / {:.4g} s, step {}, dt {:.3g} s, {} particles, {:.3g} particle-steps/s",
+                     stops[k], cfg.t_end, sim.world().clock().step, sim.world().clock().dt, sim.fluid_count(),
+                     el > 0 ? static_cast<double>(particle_steps) / el : 0.0);
+    }
+  } catch (const engine::simulation_error& e) {
+    spdlog::error("{}", e.what());
+    exit_code = 3;
+  }
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  metrics.write_json();
+  {
+    std::ofstream js(out_dir + "/run_summary.json");
+    js << "{\"case\":\"" << cfg.name << "\",\"backend\":\"" << sim.scheduler().name()
+       << "\",\"threads\":" << sim.scheduler().threads() << ",\"steps\":" << sim.world().clock().step
+       << ",\"time\":" << sim.world().clock().time << ",\"wall_seconds\":" << wall
+       << ",\"particle_steps_per_second\":" << (wall > 0 ? static_cast<double>(particle_steps) / wall : 0.0)
+       << ",\"fluid_particles\":" << sim.fluid_count() << ",\"completed\":" << (exit_code == 0 ? "true" : "false")
+       << "}\n";
+  }
+  if (!trace.empty()) sim.profiler().write_chrome_trace(trace);
+  if (!quiet) std::printf("%s", sim.profiler().table().c_str());
+  std::printf("metrics (%s/metrics.json):\n", out_dir.c_str());
+  for (const auto& [k, v] : metrics.values()) std::printf("  %-36s %.6g\n", k.c_str(), v);
+  spdlog::info("{} steps in {:.2f} s wall ({:.3g} particle-steps/s); outputs in {}", sim.world().clock().step, wall,
+               wall > 0 ? static_cast<double>(particle_steps) / wall : 0.0, out_dir);
+  return exit_code;
 }
 
 int cmd_info(const std::string& case_path) {
@@ -109,15 +133,19 @@ int cmd_info(const std::string& case_path) {
   std::printf("backends: serial, openmp (OpenMP %d), tbb (oneTBB %s); hardware threads: %u\n", _OPENMP,
               TBB_VERSION_STRING, std::thread::hardware_concurrency());
   engine::system_registry reg;
-  apps::register_builtin_systems(reg);
+  systems::register_solver_systems(reg);
   std::printf("registered systems:\n");
   for (const auto* e : reg.entries())
     std::printf("  %-20s [%s] %s\n", e->name.c_str(), e->origin.c_str(), e->description.c_str());
-  systems::case_config cfg;
-  if (!case_path.empty()) cfg = systems::load_case(case_path);
-  auto p = apps::make_case_pipeline(cfg, reg);
-  std::printf("schedule%s:\n%s", case_path.empty() ? " (default case settings)" : "", p.describe().c_str());
-  std::printf("pipeline graph (DOT):\n%s", p.dump_dot().c_str());
+  if (case_path.empty()) {
+    std::printf("(give --case CASE for the schedule and DOT graph of a case)\n");
+    return 0;
+  }
+  const auto cfg = systems::load_case(case_path);
+  systems::simulation sim(cfg, engine::backend_kind::serial, 1, reg);
+  sim.initialise();
+  std::printf("schedule of %s:\n%s", cfg.name.c_str(), sim.step_pipeline().describe().c_str());
+  std::printf("pipeline graph (DOT):\n%s", sim.step_pipeline().dump_dot().c_str());
   return 0;
 }
 
@@ -132,11 +160,11 @@ int main(int argc, char** argv) {
 
   auto* run = app.add_subcommand("run", "run a case file");
   std::string case_path, out_dir, trace;
-  int steps = 10;
+  bool quiet = false;
   std::vector<std::string> sets;
   run->add_option("case", case_path, "path to case.toml")->required();
-  run->add_option("--out", out_dir, "output directory");
-  run->add_option("--steps", steps, "steps to run (search-only mode)")->capture_default_str();
+  run->add_option("--out", out_dir, "output directory (default out/<case name>)");
+  run->add_flag("--quiet", quiet, "no progress lines or timing table");
   run->add_option("--threads", o.threads, "worker threads (default: all hardware threads)");
   run->add_option("--backend", o.backend, "serial, openmp or tbb")->capture_default_str();
   run->add_option("--set", sets, "override a case key: table.key=value (repeatable)");
@@ -167,7 +195,7 @@ int main(int argc, char** argv) {
     spdlog::set_level(lvl);
     if (o.threads < 0 || (run->count("--threads") && o.threads == 0))
       throw engine::input_error("--threads must be at least 1, got " + std::to_string(o.threads));
-    if (*run) return cmd_run(case_path, out_dir, steps, o, sets, trace);
+    if (*run) return cmd_run(case_path, out_dir, o, sets, trace, quiet);
     if (*info) return cmd_info(info_case);
     if (*bench) {
       std::vector<std::size_t> sz;

@@ -7,6 +7,7 @@
 
 #include "components/neighbours.hpp"
 #include "components/particle.hpp"
+#include "components/shallow_water.hpp"
 #include "engine/step_context.hpp"
 
 namespace swsph::systems {
@@ -23,10 +24,10 @@ real max_of(engine::parallel& par, std::span<const real> v) {
 
 void neighbour_builder::build(engine::parallel& par, const point_cloud& src, const point_cloud& tgt,
                               search_criterion crit, real support, bool same_set, engine::neighbour_list& out,
-                              const std::string& what) {
+                              const std::string& what, real skin_src, real skin_tgt) {
   const std::size_t n = src.x.size();
-  const real hs = (crit == search_criterion::target_h) ? real(0) : max_of(par, src.h);
-  const real ht = (crit == search_criterion::source_h) ? real(0) : max_of(par, tgt.h);
+  const real hs = (crit == search_criterion::target_h) ? real(0) : skin_src * max_of(par, src.h);
+  const real ht = (crit == search_criterion::source_h) ? real(0) : skin_tgt * max_of(par, tgt.h);
   const real radius = support * std::max(hs, ht);
   grid_.build(tgt.x, tgt.y, radius > 0 ? radius : real(1), par, what);
 
@@ -42,7 +43,7 @@ void neighbour_builder::build(engine::parallel& par, const point_cloud& src, con
       const std::size_t last = std::min(n, (b + 1) * search_block);
       for (std::size_t i = b * search_block; i < last; ++i) {
         const real xi = src.x[i], yi = src.y[i];
-        const real hi = crit == search_criterion::target_h ? real(0) : src.h[i];
+        const real hi = crit == search_criterion::target_h ? real(0) : skin_src * src.h[i];
         std::uint32_t count = 0;
         grid_.for_each_candidate(xi, yi, [&](std::uint32_t j) {
           if (same_set && j == i) return;
@@ -50,9 +51,9 @@ void neighbour_builder::build(engine::parallel& par, const point_cloud& src, con
           const real r2 = dx * dx + dy * dy;
           real h;
           switch (crit) {
-            case search_criterion::symmetric: h = std::max(hi, tgt.h[j]); break;
+            case search_criterion::symmetric: h = std::max(hi, skin_tgt * tgt.h[j]); break;
             case search_criterion::source_h: h = hi; break;
-            default: h = tgt.h[j]; break;
+            default: h = skin_tgt * tgt.h[j]; break;
           }
           if (r2 < s2 * h * h) {
             buf.push_back(j);
@@ -71,8 +72,12 @@ void neighbour_builder::build(engine::parallel& par, const point_cloud& src, con
   });
 }
 
-neighbour_search::neighbour_search(std::string source, std::vector<search_target> targets, real support)
-    : source_(std::move(source)), targets_(std::move(targets)), support_(support), builders_(targets_.size()) {}
+neighbour_search::neighbour_search(std::string source, std::vector<search_target> targets, real support, real skin)
+    : source_(std::move(source)),
+      targets_(std::move(targets)),
+      support_(support),
+      skin_(skin),
+      builders_(targets_.size()) {}
 
 std::vector<search_target> neighbour_search::standard_targets(bool with_virtual, bool with_open_boundary,
                                                               bool with_bed) {
@@ -95,6 +100,7 @@ void neighbour_search::declare(engine::access& a) const {
     if (t.criterion != search_criterion::source_h) a.read<smoothing_length>(t.set);
     a.write_resource(t.resource);
   }
+  if (skin_ != 1) a.write<search_smoothing_length>(source_);
 }
 
 void neighbour_search::attach(engine::world& w) {
@@ -112,8 +118,14 @@ void neighbour_search::run(engine::step_context& ctx) {
     point_cloud tgt{ctx.read<position_x>(t.set), ctx.read<position_y>(t.set), {}};
     if (t.criterion != search_criterion::source_h) tgt.h = ctx.read<smoothing_length>(t.set);
     auto& list = ctx.write_resource<engine::neighbour_list>(t.resource);
-    builders_[k].build(ctx.par(), src, tgt, t.criterion, support_, t.set == source_, list, "set '" + t.set + "'");
+    const real skin_t = t.set == source_ ? skin_ : real(1);
+    builders_[k].build(ctx.par(), src, tgt, t.criterion, support_, t.set == source_, list, "set '" + t.set + "'",
+                       skin_, skin_t);
     pairs += list.pairs();
+  }
+  if (skin_ != 1) {
+    auto hs = ctx.write<search_smoothing_length>(source_);
+    std::copy(src.h.begin(), src.h.end(), hs.begin());
   }
   ctx.report("neighbour_pairs", static_cast<double>(pairs));
 }

@@ -7,6 +7,7 @@
 ///         (and smoothing_length where the criterion uses the target's h).
 /// Writes: one CSR neighbour list resource per target (components/neighbours.hpp).
 /// Phase:  neighbours.   Timing group: R(t).
+/// With a skin factor s the lists use s·h in place of h (see the constructor).
 /// Criteria (kernel support convention: support radius = κ·h, κ the kernel's support factor, 2 for the cubic
 /// B-spline as in scheme.md §6.1/§7):
 ///   symmetric  r_ij < κ·max(h_i, h_j)  (fluid-fluid: both gather and scatter halves of a pair are seen);
@@ -39,8 +40,11 @@ struct point_cloud {
 class neighbour_builder {
  public:
   /// Builds `out` for sources `src` against targets `tgt`. `same_set` excludes i == j.
+  /// `skin_src` / `skin_tgt` scale the source / target h in the criterion (lists that stay valid while h
+  /// grows by that factor; 1 = exact).
   void build(engine::parallel& par, const point_cloud& src, const point_cloud& tgt, search_criterion crit,
-             real support, bool same_set, engine::neighbour_list& out, const std::string& what = "targets");
+             real support, bool same_set, engine::neighbour_list& out, const std::string& what = "targets",
+             real skin_src = 1, real skin_tgt = 1);
   /// The target grid of the last build.
   const engine::cell_grid& grid() const { return grid_; }
 
@@ -59,8 +63,11 @@ struct search_target {
 /// The neighbour-search system.
 class neighbour_search final : public engine::system {
  public:
-  /// Searches from `source` to each target, with kernel support factor `support` (κ).
-  neighbour_search(std::string source, std::vector<search_target> targets, real support);
+  /// Searches from `source` to each target, with kernel support factor `support` (κ). With `skin` > 1 the
+  /// source set's h (and the target's, for a search within the source set) is scaled by `skin` in every
+  /// criterion, and the h used is stored in the source column search_smoothing_length (which must exist),
+  /// so later systems can tell whether the lists still cover their current h.
+  neighbour_search(std::string source, std::vector<search_target> targets, real support, real skin = 1);
   /// The standard fluid searches for the sets present: fluid-fluid always, plus virtual, open boundary, bed.
   static std::vector<search_target> standard_targets(bool with_virtual, bool with_open_boundary, bool with_bed);
 
@@ -75,6 +82,7 @@ class neighbour_search final : public engine::system {
   std::string source_;
   std::vector<search_target> targets_;
   real support_;
+  real skin_;
   std::vector<neighbour_builder> builders_;
 };
 

@@ -3,6 +3,7 @@
 
 #include "systems/setup/case_file.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <set>
@@ -174,6 +175,52 @@ void apply_override(toml::table& root, const std::string& file, const std::strin
 
 }  // namespace
 
+namespace {
+
+/// Reads the numbers of a surface specification: a number or an array of `want` numbers.
+std::vector<double> read_surface(table_reader& t, const toml::table& tab, std::size_t want) {
+  t.mark("surface");
+  auto* node = tab.get("surface");
+  if (!node) return {};
+  if (auto d = node->value<double>()) {
+    if (!std::isfinite(*d)) t.fail("surface", "a finite surface elevation");
+    return {*d};
+  }
+  auto v = t.numbers("surface", want);
+  return *v;
+}
+
+bool read_bool(table_reader& t, const toml::table& tab, const std::string& k, bool fallback) {
+  t.mark(k);
+  auto* node = tab.get(k);
+  if (!node) return fallback;
+  auto b = node->value_exact<bool>();
+  if (!b) t.fail(k, "true or false, got " + table_reader::type_name(*node));
+  return *b;
+}
+
+int read_count(table_reader& t, const std::string& k, int fallback, int min) {
+  auto v = t.integer(k, "an integer >= " + std::to_string(min));
+  if (!v) return fallback;
+  if (*v < min) t.fail(k, "an integer >= " + std::to_string(min) + ", got " + std::to_string(*v));
+  return static_cast<int>(*v);
+}
+
+double read_nonneg(table_reader& t, const std::string& k, double fallback) {
+  auto v = t.number(k, "a number >= 0");
+  if (!v) return fallback;
+  if (*v < 0) t.fail(k, "a number >= 0, got " + table_reader::fmt(*v));
+  return *v;
+}
+
+std::pair<double, double> read_point(table_reader& t, const std::string& k) {
+  auto v = t.numbers(k, 2);
+  if (!v) t.fail(k, "an array [x, y] (the key is missing)");
+  return {(*v)[0], (*v)[1]};
+}
+
+}  // namespace
+
 case_config load_case(const std::string& path, const std::vector<std::string>& overrides) {
   namespace fs = std::filesystem;
   std::error_code ec;
@@ -194,6 +241,7 @@ case_config load_case(const std::string& path, const std::vector<std::string>& o
   c.path = path;
   table_reader top(path, "", root);
   auto section = [&](const std::string& name, bool required) -> const toml::table* {
+    top.mark(name);
     auto* node = root.get(name);
     if (!node) {
       if (required) throw input_error(path + ": missing table [" + name + "]");
@@ -202,8 +250,15 @@ case_config load_case(const std::string& path, const std::vector<std::string>& o
     if (!node->is_table()) throw input_error(path + ": '" + name + "' must be a table [" + name + "]");
     return node->as_table();
   };
-  // Mark the known top-level tables as used.
-  for (const char* k : {"case", "domain", "time", "numerics", "fluid"}) top.mark(k);
+  auto table_array = [&](const std::string& name) -> const toml::array* {
+    top.mark(name);
+    auto* node = root.get(name);
+    if (!node) return nullptr;
+    auto* arr = node->as_array();
+    if (!arr || !arr->is_array_of_tables())
+      throw input_error(path + ": '" + name + "' must be one or more [[" + name + "]] tables");
+    return arr;
+  };
 
   {
     table_reader t(path, "case", *section("case", true));
@@ -216,21 +271,42 @@ case_config load_case(const std::string& path, const std::vector<std::string>& o
     c.dimension = static_cast<int>(*dim);
     t.finish();
   }
+  const bool two_d = c.dimension == 2;
   {
     table_reader t(path, "domain", *section("domain", true));
     auto x = t.range("x");
     if (!x) t.fail("x", "an array [min, max] (the key is missing)");
     std::tie(c.x_min, c.x_max) = *x;
-    auto y = t.range("y", c.dimension == 1);
-    if (c.dimension == 2 && !y) t.fail("y", "an array [min, max] (the key is missing; dimension = 2)");
-    if (y) std::tie(c.y_min, c.y_max) = *y;
-    if (c.dimension == 1 && (c.y_min != 0 || c.y_max != 0)) t.fail("y", "[0, 0] or nothing in a 1-D case");
+    if (two_d) {
+      auto y = t.range("y");
+      if (!y) t.fail("y", "an array [min, max] (the key is missing; dimension = 2)");
+      std::tie(c.y_min, c.y_max) = *y;
+    } else if (t.has("y")) {
+      t.fail("y", "nothing in a 1-D case");
+    }
     t.finish();
   }
   {
-    table_reader t(path, "time", *section("time", true));
+    const auto* tab = section("time", true);
+    table_reader t(path, "time", *tab);
     c.t_end = t.positive("end");
     c.output_interval = t.positive("output_interval", c.t_end);
+    t.mark("output_times");
+    if (auto* node = tab->get("output_times")) {
+      auto* arr = node->as_array();
+      if (!arr) t.fail("output_times", "an array of times in s");
+      for (const auto& e : *arr) {
+        auto d = e.value<double>();
+        if (!d || !(*d > 0) || *d > c.t_end) t.fail("output_times", "times in (0, end]");
+        c.output_times.push_back(*d);
+      }
+    }
+    t.finish();
+  }
+  if (auto* n = section("physics", false)) {
+    table_reader t(path, "physics", *n);
+    c.gravity = t.positive("gravity", 9.81);
+    c.water_density = t.positive("water_density", 1000.0);
     t.finish();
   }
   if (auto* n = section("numerics", false)) {
@@ -243,30 +319,41 @@ case_config load_case(const std::string& path, const std::vector<std::string>& o
       }
       c.kernel = *k;
     }
+    if (auto k = t.text("stabiliser")) {
+      if (*k != "riemann" && *k != "lax_friedrichs" && *k != "artificial_viscosity")
+        t.fail("stabiliser", "riemann, lax_friedrichs or artificial_viscosity, got '" + *k + "'");
+      c.stabiliser = *k;
+    }
+    c.muscl = read_bool(t, *n, "muscl", true);
+    c.viscosity_alpha = read_nonneg(t, "viscosity_alpha", 2.0);
+    c.cfl = t.positive("cfl", 0.4);
+    if (c.cfl > 1) t.fail("cfl", "a Courant number in (0, 1], got " + table_reader::fmt(c.cfl));
+    c.dt_max = t.positive("dt_max", 10.0);
+    c.fixed_step = read_bool(t, *n, "fixed_step", false);
+    c.newton_tolerance = t.positive("newton_tolerance", 1e-3);
+    c.newton_max_iterations = read_count(t, "newton_max_iterations", 50, 0);
+    c.newton_every = read_count(t, "newton_every", 1, 1);
     c.h_over_dx = t.positive("h_over_dx", 1.2);
-    if (auto s = t.integer("sort_every", "an integer >= 0")) {
-      if (*s < 0) t.fail("sort_every", "an integer >= 0, got " + std::to_string(*s));
-      c.sort_every = static_cast<int>(*s);
-    }
-    if (auto d = t.number("sort_displacement", "a number >= 0")) {
-      if (*d < 0) t.fail("sort_displacement", "a number >= 0, got " + table_reader::fmt(*d));
-      c.sort_displacement = *d;
-    }
+    c.friction_min_depth = t.positive("friction_min_depth", 1e-3);
+    c.sort_every = read_count(t, "sort_every", 20, 0);
+    c.sort_displacement = read_nonneg(t, "sort_displacement", 0.5);
+    c.search_skin = t.positive("search_skin", 1.1);
+    if (c.search_skin < 1) t.fail("search_skin", "a factor >= 1, got " + table_reader::fmt(c.search_skin));
+    c.h_cap_factor = t.positive("h_cap_factor", 4.0);
+    if (c.h_cap_factor < 1) t.fail("h_cap_factor", "a factor >= 1, got " + table_reader::fmt(c.h_cap_factor));
     t.finish();
   }
   {
-    auto* node = root.get("fluid");
-    if (!node) throw input_error(path + ": missing [[fluid]] blocks");
-    auto* arr = node->as_array();
-    if (!arr || !arr->is_array_of_tables() || arr->empty())
-      throw input_error(path + ": 'fluid' must be one or more [[fluid]] tables");
+    auto* arr = table_array("fluid");
+    if (!arr || arr->empty()) throw input_error(path + ": missing [[fluid]] blocks");
     for (std::size_t b = 0; b < arr->size(); ++b) {
-      table_reader t(path, "fluid[" + std::to_string(b) + "]", *(*arr)[b].as_table());
+      const auto& tab = *(*arr)[b].as_table();
+      table_reader t(path, "fluid[" + std::to_string(b) + "]", tab);
       fluid_block f;
       auto x = t.range("x");
       if (!x) t.fail("x", "an array [min, max] (the key is missing)");
       std::tie(f.x_min, f.x_max) = *x;
-      if (c.dimension == 2) {
+      if (two_d) {
         auto y = t.range("y");
         if (!y) t.fail("y", "an array [min, max] (the key is missing; dimension = 2)");
         std::tie(f.y_min, f.y_max) = *y;
@@ -275,24 +362,125 @@ case_config load_case(const std::string& path, const std::vector<std::string>& o
       }
       f.spacing = t.positive("spacing");
       f.depth = t.number("depth", "a depth in m (>= 0)");
-      f.surface = t.number("surface", "a surface elevation in m");
-      if (f.depth && f.surface) t.fail("depth", "either depth or surface, not both");
-      if (!f.depth && !f.surface) t.fail("depth", "a depth (or a surface elevation) (both keys are missing)");
+      f.surface = read_surface(t, tab, two_d ? 4 : 2);
+      if (f.depth && !f.surface.empty()) t.fail("depth", "either depth or surface, not both");
+      if (!f.depth && f.surface.empty()) t.fail("depth", "a depth (or a surface elevation) (both keys are missing)");
       if (f.depth && *f.depth < 0) t.fail("depth", "a depth >= 0, got " + table_reader::fmt(*f.depth));
       if (auto vel = t.numbers("velocity", static_cast<std::size_t>(c.dimension))) {
         f.u = (*vel)[0];
-        f.v = c.dimension == 2 ? (*vel)[1] : 0.0;
+        f.v = two_d ? (*vel)[1] : 0.0;
       }
       t.finish();
       const double eps = 1e-9 * std::max(1.0, std::abs(c.x_max - c.x_min));
       if (f.x_min < c.x_min - eps || f.x_max > c.x_max + eps ||
-          (c.dimension == 2 && (f.y_min < c.y_min - eps || f.y_max > c.y_max + eps)))
+          (two_d && (f.y_min < c.y_min - eps || f.y_max > c.y_max + eps)))
         throw input_error(path + ": fluid[" + std::to_string(b) + "] lies (partly) outside the [domain]");
       c.fluid.push_back(f);
     }
   }
+  if (auto* arr = table_array("wall")) {
+    for (std::size_t w = 0; w < arr->size(); ++w) {
+      const auto& tab = *(*arr)[w].as_table();
+      table_reader t(path, "wall[" + std::to_string(w) + "]", tab);
+      wall_segment s;
+      if (two_d) {
+        std::tie(s.x0, s.y0) = read_point(t, "start");
+        std::tie(s.x1, s.y1) = read_point(t, "end");
+        std::tie(s.nx, s.ny) = read_point(t, "normal");
+        s.extend_start = read_bool(t, tab, "extend_start", false);
+        s.extend_end = read_bool(t, tab, "extend_end", false);
+        const double len = std::hypot(s.x1 - s.x0, s.y1 - s.y0);
+        if (!(len > 0)) t.fail("end", "an end point different from start");
+      } else {
+        auto x = t.number("x", "a wall position in m");
+        if (!x) t.fail("x", "a wall position in m (the key is missing)");
+        s.x0 = s.x1 = *x;
+        auto nrm = t.number("normal", "+1 or -1");
+        if (!nrm || (*nrm != 1 && *nrm != -1)) t.fail("normal", "+1 or -1 (the side the fluid is on)");
+        s.nx = *nrm;
+      }
+      const double nl = std::hypot(s.nx, s.ny);
+      if (!(nl > 0)) t.fail("normal", "a non-zero vector");
+      s.nx /= nl;
+      s.ny /= nl;
+      s.spacing = t.positive("spacing", 0.5 * c.fluid.front().spacing);
+      t.finish();
+      c.walls.push_back(s);
+    }
+  }
+  if (auto* tab = section("bed", false)) {
+    table_reader t(path, "bed", *tab);
+    bed_config b;
+    b.profile = t.text("profile").value_or("");
+    if (b.profile != "flat" && b.profile != "cosine_hump" && b.profile != "paraboloid" && b.profile != "file")
+      t.fail("profile", "flat, cosine_hump, paraboloid or file, got '" + b.profile + "'");
+    b.h_over_dx = t.positive("h_over_dx", 1.2);
+    b.manning = read_nonneg(t, "manning", 0.0);
+    if (b.profile == "file") {
+      auto f = t.text("file");
+      if (!f) t.fail("file", "a CSV file name (the key is missing)");
+      b.file = (fs::path(path).parent_path() / *f).string();
+      if (!fs::exists(b.file, ec)) t.fail("file", "an existing file, but '" + b.file + "' does not exist");
+    } else {
+      b.spacing = t.positive("spacing");
+      const double margin = 2 * b.spacing;
+      auto x = t.range("x");
+      std::tie(b.x_min, b.x_max) = x ? *x : std::pair{c.x_min - margin, c.x_max + margin};
+      if (two_d) {
+        auto y = t.range("y");
+        std::tie(b.y_min, b.y_max) = y ? *y : std::pair{c.y_min - margin, c.y_max + margin};
+      }
+    }
+    if (b.profile == "flat") b.elevation = t.number("elevation", "an elevation in m").value_or(0.0);
+    if (b.profile == "cosine_hump") {
+      b.centre_x = t.required_number("centre", "the hump centre x in m");
+      b.width = t.positive("width");
+      b.height = t.required_number("height", "the hump height in m");
+    }
+    if (b.profile == "paraboloid") {
+      std::tie(b.centre_x, b.centre_y) = two_d ? read_point(t, "centre")
+                                               : std::pair{t.required_number("centre", "the centre x in m"), 0.0};
+      b.radius = t.positive("radius");
+      b.height = t.required_number("height", "z0 in m");
+    }
+    t.finish();
+    c.bed = b;
+  }
+  if (auto* tab = section("reference", false)) {
+    table_reader t(path, "reference", *tab);
+    auto& r = c.reference;
+    r.type = t.text("type").value_or("none");
+    if (r.type == "ritter" || r.type == "stoker") {
+      r.dam = t.required_number("dam", "the dam position x0 in m");
+      r.depth_left = t.positive("depth_left");
+      r.depth_right = r.type == "stoker" ? t.positive("depth_right") : 0.0;
+      r.min_depth = read_nonneg(t, "min_depth", 0.0);
+    } else if (r.type == "lake_at_rest") {
+      r.surface = t.required_number("surface", "the still surface elevation in m");
+    } else if (r.type == "thacker") {
+      std::tie(r.centre_x, r.centre_y) = read_point(t, "centre");
+      r.radius = t.positive("radius");
+      r.height = t.positive("height");
+      r.amplitude = t.positive("amplitude");
+    } else if (r.type != "none") {
+      t.fail("type", "none, ritter, stoker, lake_at_rest or thacker, got '" + r.type + "'");
+    }
+    t.finish();
+  }
   top.finish();
   return c;
+}
+
+std::vector<double> output_stops(const case_config& c) {
+  std::vector<double> t = c.output_times;
+  const auto n = static_cast<long>(std::floor(c.t_end / c.output_interval + 1e-9));
+  for (long k = 1; k <= n; ++k) t.push_back(static_cast<double>(k) * c.output_interval);
+  t.push_back(c.t_end);
+  std::sort(t.begin(), t.end());
+  std::vector<double> out;
+  for (double v : t)
+    if (v <= c.t_end * (1 + 1e-12) && (out.empty() || v - out.back() > 1e-9 * c.t_end)) out.push_back(v);
+  return out;
 }
 
 }  // namespace swsph::systems

@@ -4,15 +4,30 @@
 /// checked, and every error names the file, the key and the expected form. Nothing the user wrote wrongly
 /// is silently defaulted; keys the user did not write take the documented defaults.
 ///
-/// Tables and keys (this version):
-///   [case]      name (string), description (string, optional), dimension (1 or 2)
-///   [domain]    x = [min, max], y = [min, max] (2-D only)
-///   [time]      end (s, > 0), output_interval (s, > 0, default end)
-///   [numerics]  kernel (cubic_spline | quadratic | quartic_spline | quintic_spline | gaussian |
-///               super_gaussian | bell; default cubic_spline), h_over_dx (> 0, default 1.2),
-///               sort_every (steps, >= 0, default 20), sort_displacement (fraction of a cell, >= 0, default 0.5)
-///   [[fluid]]   x = [min, max], y = [min, max] (2-D), spacing (> 0), depth (>= 0) or surface (m),
-///               velocity = [u, v] (default [0, 0])
+/// Tables and keys:
+///   [case]       name (string), description (string), dimension (1 or 2)
+///   [domain]     x = [min, max], y = [min, max] (2-D only)
+///   [time]       end (s, > 0), output_interval (s, > 0, default end), output_times = [t, ...] (extra stops)
+///   [physics]    gravity (9.81), water_density (1000)
+///   [numerics]   kernel (cubic_spline | quadratic | quartic_spline | quintic_spline | gaussian | super_gaussian
+///                | bell), stabiliser (riemann | lax_friedrichs | artificial_viscosity), muscl (bool, true),
+///                viscosity_alpha (2.0), cfl (0.4), dt_max (s, 10), fixed_step (bool, false),
+///                newton_tolerance (1e-3), newton_max_iterations (50), newton_every (1), h_over_dx (1.2),
+///                friction_min_depth (m, 1e-3), sort_every (20), sort_displacement (0.5), search_skin (1.1),
+///                h_cap_factor (4: h <= h_cap_factor·h0)
+///   [bed]        profile = flat | cosine_hump | paraboloid | file; spacing (m); h_over_dx (c_b, 1.2);
+///                manning (0); x, y = extent (default: the domain plus two spacings);
+///                flat: elevation; cosine_hump: centre, width, height (b = height/2·(1 + cos(2π(x−centre)/width))
+///                for |x − centre| < width/2, in x); paraboloid: centre = [x, y], radius (a), height (z0)
+///                (b = z0 r²/a²); file: file = "bed.csv" (columns x, y, elevation, manning; relative to the case)
+///   [[fluid]]    x = [min, max], y = [min, max] (2-D), spacing (> 0), depth (>= 0) or surface (m, a number, or
+///                [left, right] in 1-D / [sw, se, nw, ne] in 2-D for a linear/bilinear surface), velocity = [u(, v)]
+///   [[wall]]     1-D: x (m), normal (+1 or -1). 2-D: start = [x, y], end = [x, y], normal = [nx, ny] (into the
+///                fluid), extend_start / extend_end (bool: one extra particle beyond that end, for corners with
+///                an interior angle <= 180 deg). Both: spacing (m, default half the first fluid spacing).
+///   [reference]  type = none | ritter | stoker | lake_at_rest | thacker; ritter/stoker: dam (x0), depth_left,
+///                depth_right (stoker), min_depth (m: samples where the exact depth is below are left out);
+///                lake_at_rest: surface; thacker: centre = [x, y], radius (a), height (h0), amplitude (ζ).
 /// Command-line overrides `--set table.key=value` are applied before validation (value parsed as TOML,
 /// or taken as a string when it is not valid TOML).
 
@@ -27,8 +42,37 @@ struct fluid_block {
   double x_min = 0, x_max = 0, y_min = 0, y_max = 0;  ///< extent [m]
   double spacing = 0;                                 ///< requested spacing Δ [m]
   std::optional<double> depth;                        ///< depth [m], or
-  std::optional<double> surface;                      ///< free-surface elevation η [m]
+  std::vector<double> surface;                        ///< η: one value, [left, right] (1-D) or [sw, se, nw, ne]
   double u = 0, v = 0;                                ///< initial velocity [m/s]
+};
+
+/// A straight wall of virtual boundary particles.
+struct wall_segment {
+  double x0 = 0, y0 = 0, x1 = 0, y1 = 0;  ///< end points (1-D: x0 = x1 = wall position, y = 0)
+  double nx = 0, ny = 0;                  ///< unit normal into the fluid
+  double spacing = 0;                     ///< requested spacing Δv
+  bool extend_start = false, extend_end = false;  ///< corner markers
+};
+
+/// The bed definition.
+struct bed_config {
+  std::string profile;                     ///< flat | cosine_hump | paraboloid | file
+  double spacing = 0;                      ///< bed particle spacing
+  double h_over_dx = 1.2;                  ///< c_b
+  double manning = 0;                      ///< n
+  double x_min = 0, x_max = 0, y_min = 0, y_max = 0;  ///< extent
+  double elevation = 0;                    ///< flat
+  double centre_x = 0, centre_y = 0;       ///< hump (x) / paraboloid centre
+  double width = 0, height = 0, radius = 0;  ///< hump width/height; paraboloid radius a and height z0
+  std::string file;                        ///< file profile: path resolved against the case folder
+};
+
+/// The analytical or measured reference a case is compared with.
+struct reference_config {
+  std::string type = "none";               ///< none | ritter | stoker | lake_at_rest | thacker
+  double dam = 0, depth_left = 0, depth_right = 0, min_depth = 0;  ///< dam breaks
+  double surface = 0;                      ///< lake at rest
+  double centre_x = 0, centre_y = 0, radius = 0, height = 0, amplitude = 0;  ///< Thacker
 };
 
 /// A parsed, validated case.
@@ -38,16 +82,37 @@ struct case_config {
   std::string description;  ///< [case].description
   int dimension = 2;        ///< 1 or 2
   double x_min = 0, x_max = 0, y_min = 0, y_max = 0;  ///< domain
-  double t_end = 0;             ///< end time [s]
-  double output_interval = 0;   ///< output interval [s]
+  double t_end = 0;                     ///< end time [s]
+  double output_interval = 0;           ///< output interval [s]
+  std::vector<double> output_times;     ///< extra output times [s]
+  double gravity = 9.81;                ///< g
+  double water_density = 1000;          ///< ρw
   std::string kernel = "cubic_spline";  ///< kernel name
-  double h_over_dx = 1.2;       ///< smoothing-length coefficient c_h
-  int sort_every = 20;          ///< cell re-sort every N steps
-  double sort_displacement = 0.5;  ///< or when a particle moved this fraction of a cell
-  std::vector<fluid_block> fluid;  ///< fluid blocks
+  std::string stabiliser = "riemann";   ///< stabiliser name
+  bool muscl = true;                    ///< MUSCL reconstruction
+  double viscosity_alpha = 2.0;         ///< Monaghan α
+  double cfl = 0.4;                     ///< Courant number
+  double dt_max = 10;                   ///< maximum / fixed step
+  bool fixed_step = false;              ///< fixed step
+  double newton_tolerance = 1e-3;       ///< Newton tolerance
+  int newton_max_iterations = 50;       ///< Newton k_max
+  int newton_every = 1;                 ///< Newton every N steps
+  double h_over_dx = 1.2;               ///< smoothing-length coefficient c_h
+  double friction_min_depth = 1e-3;     ///< friction floor
+  int sort_every = 20;                  ///< cell re-sort every N steps
+  double sort_displacement = 0.5;       ///< or when a particle moved this fraction of a cell
+  double search_skin = 1.1;             ///< neighbour-list skin
+  double h_cap_factor = 4;              ///< h <= h_cap_factor·h0
+  std::optional<bed_config> bed;        ///< bed particles (none: flat frictionless bed at 0)
+  std::vector<fluid_block> fluid;       ///< fluid blocks
+  std::vector<wall_segment> walls;      ///< walls
+  reference_config reference;           ///< reference for metrics
 };
 
 /// Reads and validates `path` with `overrides` ("table.key=value"); throws engine::input_error.
 case_config load_case(const std::string& path, const std::vector<std::string>& overrides = {});
+
+/// Output stop times of a case: every output_interval, the output_times, and the end, sorted and unique.
+std::vector<double> output_stops(const case_config& c);
 
 }  // namespace swsph::systems

@@ -1,45 +1,206 @@
 /// \file initial_particles.cpp
-/// Lattice generator for fluid blocks (scheme.md §4).
+/// Lattice generators for fluid, bed and walls (scheme.md §4).
 
 #include "systems/setup/initial_particles.hpp"
 
 #include <cmath>
+#include <fstream>
+#include <numbers>
+#include <sstream>
 
 #include "components/particle.hpp"
+#include "components/shallow_water.hpp"
+#include "engine/error.hpp"
 
 namespace swsph::systems {
+
+using namespace components;
 
 std::size_t lattice_count(double length, double spacing) {
   // The relative nudge keeps exact ratios such as 0.8 / 0.005 = 160 from flooring to 159 in binary.
   return static_cast<std::size_t>(std::floor(length / spacing * (1 + 1e-12))) + 1;
 }
 
-void generate_fluid(const case_config& c, engine::particle_store& fluid) {
-  using namespace components;
+void generate_fluid(const case_config& c, engine::particle_store& fluid,
+                    std::vector<std::pair<bool, double>>* surface_or_depth) {
   fluid.add<position_x>();
   fluid.add<position_y>();
   fluid.add<velocity_x>();
   fluid.add<velocity_y>();
+  fluid.add<half_velocity_x>();
+  fluid.add<half_velocity_y>();
   fluid.add<smoothing_length>();
+  fluid.add<reference_smoothing_length>();
+  fluid.add<area>();
   for (const auto& b : c.fluid) {
+    const bool two_d = c.dimension == 2;
     const std::size_t nx = lattice_count(b.x_max - b.x_min, b.spacing);
-    const std::size_t ny = c.dimension == 2 ? lattice_count(b.y_max - b.y_min, b.spacing) : 1;
+    const std::size_t ny = two_d ? lattice_count(b.y_max - b.y_min, b.spacing) : 1;
     const double dx = (b.x_max - b.x_min) / static_cast<double>(nx);
-    const double dy = c.dimension == 2 ? (b.y_max - b.y_min) / static_cast<double>(ny) : 0.0;
-    const double h = c.dimension == 2 ? c.h_over_dx * 0.5 * (dx + dy) : c.h_over_dx * dx;
+    const double dy = two_d ? (b.y_max - b.y_min) / static_cast<double>(ny) : 0.0;
+    const double h = two_d ? c.h_over_dx * 0.5 * (dx + dy) : c.h_over_dx * dx;
     const std::size_t first = fluid.append(nx * ny);
     auto x = fluid.get<position_x>(), y = fluid.get<position_y>();
     auto u = fluid.get<velocity_x>(), v = fluid.get<velocity_y>();
-    auto hh = fluid.get<smoothing_length>();
+    auto hu = fluid.get<half_velocity_x>(), hv = fluid.get<half_velocity_y>();
+    auto hh = fluid.get<smoothing_length>(), h0 = fluid.get<reference_smoothing_length>();
+    auto A = fluid.get<area>();
     for (std::size_t j = 0; j < ny; ++j)
       for (std::size_t i = 0; i < nx; ++i) {
         const std::size_t k = first + j * nx + i;
-        x[k] = static_cast<real>(b.x_min + (static_cast<double>(i) + 0.5) * dx);
-        y[k] = c.dimension == 2 ? static_cast<real>(b.y_min + (static_cast<double>(j) + 0.5) * dy) : real(0);
-        u[k] = static_cast<real>(b.u);
-        v[k] = static_cast<real>(b.v);
-        hh[k] = static_cast<real>(h);
+        const double px = b.x_min + (static_cast<double>(i) + 0.5) * dx;
+        const double py = two_d ? b.y_min + (static_cast<double>(j) + 0.5) * dy : 0.0;
+        x[k] = static_cast<real>(px);
+        y[k] = static_cast<real>(py);
+        u[k] = hu[k] = static_cast<real>(b.u);
+        v[k] = hv[k] = static_cast<real>(b.v);
+        hh[k] = h0[k] = static_cast<real>(h);
+        A[k] = static_cast<real>(two_d ? dx * dy : dx);
+        if (surface_or_depth) {
+          if (b.depth) {
+            surface_or_depth->emplace_back(false, *b.depth);
+          } else if (b.surface.size() == 1) {
+            surface_or_depth->emplace_back(true, b.surface[0]);
+          } else {
+            // Linear (1-D) or bilinear (2-D, SW SE NW NE) in the block's local coordinates.
+            const double s = (px - b.x_min) / (b.x_max - b.x_min);
+            const double t = two_d ? (py - b.y_min) / (b.y_max - b.y_min) : 0.0;
+            const auto& e = b.surface;
+            const double eta = two_d ? (1 - t) * ((1 - s) * e[0] + s * e[1]) + t * ((1 - s) * e[2] + s * e[3])
+                                     : (1 - s) * e[0] + s * e[1];
+            surface_or_depth->emplace_back(true, eta);
+          }
+        }
       }
+  }
+}
+
+double bed_profile(const bed_config& b, double x, double y) {
+  if (b.profile == "flat") return b.elevation;
+  if (b.profile == "cosine_hump") {
+    const double s = x - b.centre_x;
+    return std::abs(s) < 0.5 * b.width ? 0.5 * b.height * (1 + std::cos(2 * std::numbers::pi * s / b.width)) : 0.0;
+  }
+  if (b.profile == "paraboloid") {
+    const double dx = x - b.centre_x, dy = y - b.centre_y;
+    return b.height * (dx * dx + dy * dy) / (b.radius * b.radius);
+  }
+  throw engine::input_error("bed profile '" + b.profile + "' has no formula");
+}
+
+namespace {
+void add_bed_columns(engine::particle_store& bed) {
+  bed.add<position_x>();
+  bed.add<position_y>();
+  bed.add<bed_elevation>();
+  bed.add<manning>();
+  bed.add<smoothing_length>();
+  bed.add<area>();
+}
+}  // namespace
+
+void generate_bed(const case_config& c, engine::particle_store& bed) {
+  const auto& b = *c.bed;
+  add_bed_columns(bed);
+  if (b.profile == "file") {
+    // CSV: x, y, elevation, manning, spacing (one line per particle; '#' comments; a header line allowed).
+    std::ifstream f(b.file);
+    if (!f) throw engine::input_error("cannot read bed file '" + b.file + "'");
+    std::string line;
+    std::size_t lineno = 0;
+    while (std::getline(f, line)) {
+      ++lineno;
+      if (line.empty() || line[0] == '#' || std::isalpha(static_cast<unsigned char>(line[0]))) continue;
+      for (auto& ch : line)
+        if (ch == ',') ch = ' ';
+      std::istringstream is(line);
+      double px, py, pb, pn, ps;
+      if (!(is >> px >> py >> pb >> pn >> ps) || !(ps > 0) || pn < 0 || !std::isfinite(px + py + pb))
+        throw engine::input_error(b.file + ":" + std::to_string(lineno) +
+                                  ": expected x, y, elevation, manning (>= 0), spacing (> 0)");
+      const auto k = bed.append(1);
+      bed.get<position_x>()[k] = static_cast<real>(px);
+      bed.get<position_y>()[k] = static_cast<real>(c.dimension == 2 ? py : 0.0);
+      bed.get<bed_elevation>()[k] = static_cast<real>(pb);
+      bed.get<manning>()[k] = static_cast<real>(pn);
+      bed.get<smoothing_length>()[k] = static_cast<real>(b.h_over_dx * ps);
+      bed.get<area>()[k] = static_cast<real>(c.dimension == 2 ? ps * ps : ps);
+    }
+    if (bed.size() == 0) throw engine::input_error("bed file '" + b.file + "' holds no particles");
+    return;
+  }
+  const bool two_d = c.dimension == 2;
+  const std::size_t nx = lattice_count(b.x_max - b.x_min, b.spacing);
+  const std::size_t ny = two_d ? lattice_count(b.y_max - b.y_min, b.spacing) : 1;
+  const double dx = (b.x_max - b.x_min) / static_cast<double>(nx);
+  const double dy = two_d ? (b.y_max - b.y_min) / static_cast<double>(ny) : 0.0;
+  const std::size_t first = bed.append(nx * ny);
+  auto x = bed.get<position_x>(), y = bed.get<position_y>();
+  auto e = bed.get<bed_elevation>(), n = bed.get<manning>(), h = bed.get<smoothing_length>();
+  auto V = bed.get<area>();
+  for (std::size_t j = 0; j < ny; ++j)
+    for (std::size_t i = 0; i < nx; ++i) {
+      const std::size_t k = first + j * nx + i;
+      const double px = b.x_min + (static_cast<double>(i) + 0.5) * dx;
+      const double py = two_d ? b.y_min + (static_cast<double>(j) + 0.5) * dy : 0.0;
+      x[k] = static_cast<real>(px);
+      y[k] = static_cast<real>(py);
+      e[k] = static_cast<real>(bed_profile(b, px, py));
+      n[k] = static_cast<real>(b.manning);
+      h[k] = static_cast<real>(two_d ? b.h_over_dx * 0.5 * (dx + dy) : b.h_over_dx * dx);
+      V[k] = static_cast<real>(two_d ? dx * dy : dx);
+    }
+}
+
+void generate_walls(const case_config& c, engine::particle_store& virt) {
+  virt.add<position_x>();
+  virt.add<position_y>();
+  virt.add<normal_x>();
+  virt.add<normal_y>();
+  virt.add<wall_spacing>();
+  struct point {
+    double x, y, nx, ny, s;
+  };
+  std::vector<point> pts;
+  double smin = 1e300;
+  for (const auto& w : c.walls) {
+    if (c.dimension == 1) {
+      pts.push_back({w.x0, 0.0, w.nx, 0.0, w.spacing});
+      smin = std::min(smin, w.spacing);
+      continue;
+    }
+    const double len = std::hypot(w.x1 - w.x0, w.y1 - w.y0);
+    const std::size_t n = static_cast<std::size_t>(std::floor(len / w.spacing * (1 + 1e-12))) + 1;
+    const double ds = len / static_cast<double>(n);
+    const double tx = (w.x1 - w.x0) / len, ty = (w.y1 - w.y0) / len;
+    smin = std::min(smin, ds);
+    const long k0 = w.extend_start ? -1 : 0;
+    const long k1 = static_cast<long>(n) + (w.extend_end ? 1 : 0);
+    for (long k = k0; k <= k1; ++k)
+      pts.push_back({w.x0 + static_cast<double>(k) * ds * tx, w.y0 + static_cast<double>(k) * ds * ty, w.nx, w.ny, ds});
+  }
+  // Merge particles closer than smin/2 to a later one: the later one keeps the mean normal.
+  std::vector<std::uint8_t> keep(pts.size(), 1);
+  for (std::size_t a = 0; a < pts.size(); ++a)
+    for (std::size_t b = a + 1; b < pts.size(); ++b)
+      if (std::hypot(pts[a].x - pts[b].x, pts[a].y - pts[b].y) < 0.5 * smin) {
+        double nx = pts[a].nx + pts[b].nx, ny = pts[a].ny + pts[b].ny;
+        const double l = std::hypot(nx, ny);
+        if (l > 1e-12) {
+          pts[b].nx = nx / l;
+          pts[b].ny = ny / l;
+        }
+        keep[a] = 0;
+        break;
+      }
+  for (std::size_t a = 0; a < pts.size(); ++a) {
+    if (!keep[a]) continue;
+    const auto k = virt.append(1);
+    virt.get<position_x>()[k] = static_cast<real>(pts[a].x);
+    virt.get<position_y>()[k] = static_cast<real>(pts[a].y);
+    virt.get<normal_x>()[k] = static_cast<real>(pts[a].nx);
+    virt.get<normal_y>()[k] = static_cast<real>(pts[a].ny);
+    virt.get<wall_spacing>()[k] = static_cast<real>(pts[a].s);
   }
 }
 

@@ -1,8 +1,16 @@
 #pragma once
 /// \file initial_particles.hpp
-/// Fluid particles from a case's [[fluid]] blocks on the generator lattice of scheme.md §4: for a block of
-/// length L and requested spacing Δ, N = floor(L/Δ) + 1 particles, actual spacing L/N, placed at cell centres;
-/// h = c_h·(Δx + Δy)/2 (c_h·Δx in 1-D). This reproduces the seed's counts (DBDB: 54 × 81 = 4374 at 0.015 m).
+/// Particle generators of the pre-processor (scheme.md §4):
+///  - fluid blocks on the lattice N = floor(L/Δ) + 1 per axis, actual spacing L/N, particles at cell centres,
+///    h = c_h·(Δx + Δy)/2 (c_h·Δx in 1-D), area Δx·Δy (Δx in 1-D); this reproduces the seed's counts (DBDB:
+///    54 × 81 = 4374 at 0.015 m);
+///  - bed particles on their own lattice over the bed extent (nodes at cell centres), h_b = c_b·Δ_b,
+///    V_b = Δx_b Δy_b, elevation from the profile, or read from a CSV file;
+///  - walls: N = floor(ℓ/Δv) + 1 intervals, particles at both ends and between, plus one beyond each end with
+///    a marker; particles closer than Δv_min/2 to a later one are merged into the later one with the
+///    normalised mean normal (the bisector at a shared corner).
+
+#include <vector>
 
 #include "engine/particle_store.hpp"
 #include "systems/setup/case_file.hpp"
@@ -12,7 +20,19 @@ namespace swsph::systems {
 /// Particles along one axis for length `length` and requested spacing `spacing` (scheme.md §4).
 std::size_t lattice_count(double length, double spacing);
 
-/// Appends the fluid blocks' particles to `fluid` (registering position, velocity and h columns).
-void generate_fluid(const case_config& c, engine::particle_store& fluid);
+/// Appends the fluid blocks' particles to `fluid`: position, velocity (both u and û), h, h0, area. For each
+/// particle, `surface_or_depth[k]` receives (is_surface, value) in append order.
+void generate_fluid(const case_config& c, engine::particle_store& fluid,
+                    std::vector<std::pair<bool, double>>* surface_or_depth = nullptr);
+
+/// Bed elevation of an analytic profile at (x, y) (flat, cosine_hump, paraboloid).
+double bed_profile(const bed_config& b, double x, double y);
+
+/// Appends bed particles: position, bed_elevation, manning, smoothing_length, area. Throws input_error for a
+/// malformed bed file (naming file and line).
+void generate_bed(const case_config& c, engine::particle_store& bed);
+
+/// Appends virtual wall particles: position, normal, wall_spacing.
+void generate_walls(const case_config& c, engine::particle_store& virt);
 
 }  // namespace swsph::systems

@@ -19,5 +19,5 @@ swsph_cli_fails(bad_spacing "key 'fluid\\[0\\].spacing': expected a number > 0" 
 swsph_cli_fails(bad_kernel "key 'numerics.kernel'" run ${SWSPH_CASES}/dam_break_1d_dry/case.toml --set numerics.kernel=cubic)
 swsph_cli_fails(syntax_error "syntax_error.toml:3:[0-9]+: TOML syntax error" run ${CMAKE_CURRENT_SOURCE_DIR}/syntax_error.toml)
 swsph_cli_fails(bench_zero_threads "--threads must be at least 1" bench-search --sizes 100 --threads 0)
-swsph_cli_test(run_dam_break_1d_dry "fluid particles.*neighbour search" run ${SWSPH_CASES}/dam_break_1d_dry/case.toml --steps 3 --threads 2 --backend tbb)
+swsph_cli_test(run_dam_break_1d_dry "101 fluid particles.*depth_mean_absolute_error" run ${SWSPH_CASES}/dam_break_1d_dry/case.toml --out ${CMAKE_CURRENT_BINARY_DIR}/out_dry --threads 2 --backend tbb)
 swsph_cli_test(info "registered systems:.*neighbour_search.*digraph" info --case ${SWSPH_CASES}/dam_break_1d_dry/case.toml)

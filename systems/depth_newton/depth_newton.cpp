@@ -1,0 +1,166 @@
+/// \file depth_newton.cpp
+/// Predictor and gather Newton-Raphson for the area density (scheme.md §9).
+
+#include "systems/depth_newton/depth_newton.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "components/neighbours.hpp"
+#include "components/particle.hpp"
+#include "components/shallow_water.hpp"
+#include "engine/neighbour_list.hpp"
+#include "engine/step_context.hpp"
+#include "systems/boundaries/virtual_images.hpp"
+#include "systems/solver/solver_settings.hpp"
+
+namespace swsph::systems {
+
+using namespace components;
+
+void depth_newton::declare(engine::access& a) const {
+  a.read<position_x>("fluid").read<position_y>("fluid").read<mass>("fluid").read<reference_mass>("fluid");
+  a.read<reference_depth>("fluid").read<reference_smoothing_length>("fluid").read<continuity_rate>("fluid");
+  a.read<velocity_x>("fluid").read<velocity_y>("fluid");
+  a.write<density>("fluid").write<depth>("fluid").write<smoothing_length>("fluid");
+  a.write<search_smoothing_length>("fluid");
+  a.write_resource(neighbours::fluid_fluid).read_resource(settings_resource);
+  if (walls_) {
+    a.read<position_x>("virtual").read<position_y>("virtual").read<normal_x>("virtual").read<normal_y>("virtual");
+    a.read<wall_spacing>("virtual").write_resource(neighbours::fluid_virtual);
+  }
+}
+
+void depth_newton::run(engine::step_context& ctx) {
+  const auto& st = ctx.read_resource<solver_settings>(settings_resource);
+  auto x = ctx.read<position_x>("fluid");
+  auto y = ctx.read<position_y>("fluid");
+  auto m = ctx.read<mass>("fluid");
+  auto mref = ctx.read<reference_mass>("fluid");
+  auto d0 = ctx.read<reference_depth>("fluid");
+  auto h0 = ctx.read<reference_smoothing_length>("fluid");
+  auto D = ctx.read<continuity_rate>("fluid");
+  auto u = ctx.read<velocity_x>("fluid");
+  auto v = ctx.read<velocity_y>("fluid");
+  auto rho = ctx.write<density>("fluid");
+  auto d = ctx.write<depth>("fluid");
+  auto h = ctx.write<smoothing_length>("fluid");
+  auto hs = ctx.write<search_smoothing_length>("fluid");
+  auto& ff = ctx.write_resource<engine::neighbour_list>(neighbours::fluid_fluid);
+  engine::neighbour_list empty;
+  engine::neighbour_list* fv = walls_ ? &ctx.write_resource<engine::neighbour_list>(neighbours::fluid_virtual)
+                                      : &empty;
+  virtual_view vv;
+  if (walls_)
+    vv = {ctx.read<position_x>("virtual"), ctx.read<position_y>("virtual"), ctx.read<normal_x>("virtual"),
+          ctx.read<normal_y>("virtual"), ctx.read<wall_spacing>("virtual")};
+  const std::size_t n = x.size();
+  const int dim = st.dim;
+  const real dm = static_cast<real>(dim);
+  const real rho_w = st.water_density;
+  const real dt = static_cast<real>(ctx.clock().dt);
+  const real inv_dm = 1 / dm;
+  const real image_factor = 2 * st.h_over_dx;
+  auto law = [&](std::size_t i, real r) { return h0[i] * std::pow(rho_w * d0[i] / r, inv_dm); };
+
+  // Predictor (Algorithm 4 stage 1). The linear factors are continued smoothly by an exponential below 1/2,
+  // so a violent compression or expansion can never make ρ or h negative.
+  auto positive = [](real f) { return f >= real(0.5) ? f : real(0.5) * std::exp(2 * f - 1); };
+  engine::parallel_for(ctx.par(), n, [&](std::size_t i) {
+    rho[i] *= positive(1 + dt * D[i]);
+    h[i] *= positive(1 - dt * D[i] * inv_dm);
+  });
+  const auto step = ctx.clock().step;
+  const bool iterate = st.newton_every <= 1 || step % static_cast<std::uint64_t>(st.newton_every) == 0;
+
+  struct tally {
+    std::size_t iterations = 0, worst = 0, fallbacks = 0, outgrown = 0;
+  };
+  tally total;
+  for (int round = 0; iterate && round < 4; ++round) {
+    const tally t = with_kernel(st.kernel, [&](auto kern) {
+      const real kappa = decltype(kern)::support;
+      return engine::parallel_reduce(
+          ctx.par(), n, tally{},
+          [&](std::size_t i) {
+            tally out;
+            real r_i = rho[i], h_i = law(i, r_i);
+            const real hcap = st.h_cap_factor * h0[i];
+            h_i = std::min(h_i, hcap);
+            bool fixed_point = false;
+            for (int k = 0; k <= st.newton_max_iterations; ++k) {
+              const real reach2 = kappa * kappa * h_i * h_i;
+              real S = m[i] * kern.w(0, h_i, dim), alpha = 0;
+              for (auto j : ff.of(i)) {
+                const real dx = x[i] - x[j], dy = y[i] - y[j];
+                const real r2 = dx * dx + dy * dy;
+                if (r2 >= reach2) continue;
+                const real r = std::sqrt(r2);
+                const auto kv = kern.eval(r, h_i, dim);
+                S += m[j] * kv.w;
+                alpha -= m[j] * r * kv.dw;
+              }
+              if (walls_) {
+                const image_source src{x[i], y[i], u[i], v[i], h_i, h0[i], mref[i]};
+                for_each_image(vv, *fv, i, src, image_factor, [&](const mirror_image& im) {
+                  const real dx = x[i] - im.x, dy = y[i] - im.y;
+                  const real r2 = dx * dx + dy * dy;
+                  if (r2 >= reach2 || r2 <= real(1e-18)) return;
+                  const real r = std::sqrt(r2);
+                  const auto kv = kern.eval(r, h_i, dim);
+                  S += im.mass * kv.w;
+                  alpha -= im.mass * r * kv.dw;
+                });
+              }
+              const real R = r_i - S;
+              const real err = std::abs(R) / r_i;
+              real next = fixed_point ? S : r_i * (1 - dm * R / (dm * R + alpha));
+              if (!fixed_point && !(next > 0 && std::isfinite(next))) {
+                fixed_point = true;
+                ++out.fallbacks;
+                next = S;
+              }
+              // A kernel with negative lobes (super-Gaussian) can make the sum itself non-positive: keep the
+              // last positive density rather than produce a negative depth.
+              if (!(next > 0 && std::isfinite(next))) next = r_i;
+              r_i = next;
+              h_i = std::min(fixed_point ? std::max(h0[i], law(i, r_i)) : law(i, r_i), hcap);
+              ++out.iterations;
+              if (err <= st.newton_tolerance) break;
+            }
+            out.worst = out.iterations;
+            rho[i] = r_i;
+            h[i] = h_i;
+            out.outgrown = h_i > st.search_skin * hs[i];
+            return out;
+          },
+          [](tally a, tally b) {
+            return tally{a.iterations + b.iterations, std::max(a.worst, b.worst), a.fallbacks + b.fallbacks,
+                         a.outgrown + b.outgrown};
+          });
+    });
+    total.iterations += t.iterations;
+    total.worst = std::max(total.worst, t.worst);
+    total.fallbacks += t.fallbacks;
+    if (t.outgrown == 0) break;
+    // Some h outgrew the lists: rebuild them with the current h and solve again from the current state.
+    const point_cloud cloud{x, y, std::span<const real>(h.data(), n)};
+    ff_builder_.build(ctx.par(), cloud, cloud, search_criterion::symmetric, st.support, true, ff, "set 'fluid'",
+                      st.search_skin, st.search_skin);
+    if (walls_) {
+      const point_cloud wall{vv.x, vv.y, {}};
+      fv_builder_.build(ctx.par(), cloud, wall, search_criterion::source_h, st.support, false, *fv,
+                        "set 'virtual'", st.search_skin, 1);
+    }
+    std::copy(h.begin(), h.end(), hs.begin());
+    ctx.report("newton_researches", 1);
+  }
+  engine::parallel_for(ctx.par(), n, [&](std::size_t i) { d[i] = rho[i] / rho_w; });
+  if (iterate) {
+    ctx.report("newton_iterations", static_cast<double>(total.iterations));
+    ctx.report("newton_max_iterations", static_cast<double>(total.worst));
+    if (total.fallbacks) ctx.report("newton_fallbacks", static_cast<double>(total.fallbacks));
+  }
+}
+
+}  // namespace swsph::systems

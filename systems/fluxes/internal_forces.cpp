@@ -1,0 +1,173 @@
+/// \file internal_forces.cpp
+/// The generic pair loop of the momentum and continuity equations (scheme.md §11).
+
+#include "systems/fluxes/internal_forces.hpp"
+
+#include <cmath>
+
+#include "components/neighbours.hpp"
+#include "components/particle.hpp"
+#include "components/shallow_water.hpp"
+#include "engine/neighbour_list.hpp"
+#include "engine/step_context.hpp"
+#include "systems/boundaries/virtual_images.hpp"
+#include "systems/fluxes/stabilisers.hpp"
+#include "systems/solver/solver_settings.hpp"
+
+namespace swsph::systems {
+
+using namespace components;
+
+void internal_forces::declare(engine::access& a) const {
+  a.read<position_x>("fluid").read<position_y>("fluid").read<velocity_x>("fluid").read<velocity_y>("fluid");
+  a.read<mass>("fluid").read<density>("fluid").read<depth>("fluid").read<smoothing_length>("fluid");
+  a.read<alpha>("fluid").read<reference_mass>("fluid").read<reference_smoothing_length>("fluid");
+  a.read<grad_depth_x>("fluid").read<grad_depth_y>("fluid").read<grad_u_x>("fluid").read<grad_u_y>("fluid");
+  a.read<grad_v_x>("fluid").read<grad_v_y>("fluid");
+  a.read_resource(neighbours::fluid_fluid).read_resource(settings_resource);
+  a.write<internal_accel_x>("fluid").write<internal_accel_y>("fluid").write<continuity_rate>("fluid");
+  if (walls_) {
+    a.read<position_x>("virtual").read<position_y>("virtual").read<normal_x>("virtual").read<normal_y>("virtual");
+    a.read<wall_spacing>("virtual").read_resource(neighbours::fluid_virtual);
+  }
+}
+
+namespace {
+
+/// α as used in 1/Ω = d_m ρ/α; a non-positive α (possible with the super-Gaussian's negative lobe) falls back
+/// to Ω = 1 (scheme.md §9.5 [rec]).
+inline real safe_alpha(real a, real rho, real dm) { return a > real(1e-6) * dm * rho ? a : dm * rho; }
+
+struct fluid_view {
+  std::span<const real> x, y, u, v, m, rho, d, h, al, mref, h0, gdx, gdy, gux, guy, gvx, gvy;
+};
+
+template <class Kernel, class Stab, bool Muscl>
+void force_loop(engine::parallel& par, const fluid_view& f, const engine::neighbour_list& ff,
+                const engine::neighbour_list* fv, const virtual_view& vv, const solver_settings& st,
+                std::span<real> ax, std::span<real> ay, std::span<real> D) {
+  const Kernel kern;
+  const Stab stab;
+  const int dim = st.dim;
+  const real kappa = Kernel::support;
+  const real dm = static_cast<real>(dim);
+  const flux_constants k{st.gravity, st.water_density, st.epsilon * st.epsilon, st.viscosity_alpha};
+  const real image_factor = 2 * st.h_over_dx;
+  engine::parallel_for(par, f.x.size(), [&](std::size_t i) {
+    const real hi = f.h[i], reach_i2 = kappa * kappa * hi * hi;
+    const real pi_i = dm / (safe_alpha(f.al[i], f.rho[i], dm) * f.rho[i]);
+    const real ci = std::sqrt(k.g * f.d[i]) + std::sqrt(f.u[i] * f.u[i] + f.v[i] * f.v[i]);
+    real axi = 0, ayi = 0, Di = 0;
+    for (auto j : ff.of(i)) {
+      const real dx = f.x[i] - f.x[j], dy = f.y[i] - f.y[j];
+      const real r2 = dx * dx + dy * dy;
+      const real hj = f.h[j];
+      const bool in_i = r2 < reach_i2, in_j = r2 < kappa * kappa * hj * hj;
+      if ((!in_i && !in_j) || r2 <= real(1e-18)) continue;
+      const real r = std::sqrt(r2);
+      const real dwi = in_i ? kern.dw(r, hi, dim) : real(0);
+      const real dwj = in_j ? kern.dw(r, hj, dim) : real(0);
+      pair_state s;
+      s.r = r;
+      s.ex = dx / r;
+      s.ey = dy / r;
+      if constexpr (Muscl) {
+        muscl(f.u[i], f.u[j], f.gux[i] * dx + f.guy[i] * dy, f.gux[j] * dx + f.guy[j] * dy, s.ulx, s.urx);
+        muscl(f.v[i], f.v[j], f.gvx[i] * dx + f.gvy[i] * dy, f.gvx[j] * dx + f.gvy[j] * dy, s.uly, s.ury);
+        muscl(f.d[i], f.d[j], f.gdx[i] * dx + f.gdy[i] * dy, f.gdx[j] * dx + f.gdy[j] * dy, s.dl, s.dr);
+      } else {
+        s.ulx = f.u[j];
+        s.uly = f.v[j];
+        s.urx = f.u[i];
+        s.ury = f.v[i];
+        s.dl = f.d[j];
+        s.dr = f.d[i];
+      }
+      s.rho_i = f.rho[i];
+      s.rho_j = f.rho[j];
+      s.p_i = pi_i;
+      s.p_j = dm / (safe_alpha(f.al[j], f.rho[j], dm) * f.rho[j]);
+      s.c_bar = std::max(ci, std::sqrt(k.g * f.d[j]) + std::sqrt(f.u[j] * f.u[j] + f.v[j] * f.v[j]));
+      s.h_bar = real(0.5) * (hi + hj);
+      const auto c = stab(s, k);
+      const real coef = f.m[j] * (c.ci * dwi + c.cj * dwj);
+      axi -= coef * s.ex;
+      ayi -= coef * s.ey;
+      Di += f.m[j] / f.rho[j] * ((f.u[i] - f.u[j]) * s.ex + (f.v[i] - f.v[j]) * s.ey) * dwi;
+    }
+    if (fv) {
+      const image_source src{f.x[i], f.y[i], f.u[i], f.v[i], hi, f.h0[i], f.mref[i]};
+      for_each_image(vv, *fv, i, src, image_factor, [&](const mirror_image& im) {
+        const real dx = f.x[i] - im.x, dy = f.y[i] - im.y;
+        const real r2 = dx * dx + dy * dy;
+        if (r2 >= reach_i2 || r2 <= real(1e-18)) return;
+        const real r = std::sqrt(r2);
+        const real dw = kern.dw(r, hi, dim);
+        pair_state s;
+        s.r = r;
+        s.ex = dx / r;
+        s.ey = dy / r;
+        s.ulx = im.u;  // left = image
+        s.uly = im.v;
+        s.urx = f.u[i];
+        s.ury = f.v[i];
+        s.dl = s.dr = f.d[i];
+        s.rho_i = s.rho_j = f.rho[i];
+        s.p_i = s.p_j = pi_i;
+        s.c_bar = ci;
+        s.h_bar = hi;
+        const auto c = stab(s, k);
+        const real coef = im.mass * (c.ci + c.cj) * dw;
+        axi -= coef * s.ex;
+        ayi -= coef * s.ey;
+        Di += im.mass / f.rho[i] * ((f.u[i] - im.u) * s.ex + (f.v[i] - im.v) * s.ey) * dw;
+      });
+    }
+    ax[i] = axi;
+    ay[i] = dim == 2 ? ayi : real(0);
+    D[i] = Di;
+  });
+}
+
+}  // namespace
+
+void internal_forces::run(engine::step_context& ctx) {
+  const auto& st = ctx.read_resource<solver_settings>(settings_resource);
+  const fluid_view f{ctx.read<position_x>("fluid"),    ctx.read<position_y>("fluid"),
+                     ctx.read<velocity_x>("fluid"),    ctx.read<velocity_y>("fluid"),
+                     ctx.read<mass>("fluid"),          ctx.read<density>("fluid"),
+                     ctx.read<depth>("fluid"),         ctx.read<smoothing_length>("fluid"),
+                     ctx.read<alpha>("fluid"),         ctx.read<reference_mass>("fluid"),
+                     ctx.read<reference_smoothing_length>("fluid"),
+                     ctx.read<grad_depth_x>("fluid"),  ctx.read<grad_depth_y>("fluid"),
+                     ctx.read<grad_u_x>("fluid"),      ctx.read<grad_u_y>("fluid"),
+                     ctx.read<grad_v_x>("fluid"),      ctx.read<grad_v_y>("fluid")};
+  const auto& ff = ctx.read_resource<engine::neighbour_list>(neighbours::fluid_fluid);
+  const engine::neighbour_list* fv = nullptr;
+  virtual_view vv;
+  if (walls_) {
+    fv = &ctx.read_resource<engine::neighbour_list>(neighbours::fluid_virtual);
+    vv = {ctx.read<position_x>("virtual"), ctx.read<position_y>("virtual"), ctx.read<normal_x>("virtual"),
+          ctx.read<normal_y>("virtual"), ctx.read<wall_spacing>("virtual")};
+  }
+  auto ax = ctx.write<internal_accel_x>("fluid");
+  auto ay = ctx.write<internal_accel_y>("fluid");
+  auto D = ctx.write<continuity_rate>("fluid");
+  with_kernel(st.kernel, [&](auto kern) {
+    using K = decltype(kern);
+    auto go = [&](auto stab) {
+      using S = decltype(stab);
+      if (st.muscl)
+        force_loop<K, S, true>(ctx.par(), f, ff, fv, vv, st, ax, ay, D);
+      else
+        force_loop<K, S, false>(ctx.par(), f, ff, fv, vv, st, ax, ay, D);
+    };
+    switch (st.stabiliser) {
+      case stabiliser_kind::artificial_viscosity: go(artificial_viscosity{}); break;
+      case stabiliser_kind::lax_friedrichs: go(lax_friedrichs{}); break;
+      case stabiliser_kind::riemann: go(riemann_two_shocks{}); break;
+    }
+  });
+}
+
+}  // namespace swsph::systems

@@ -1,0 +1,42 @@
+#pragma once
+/// \file internal_forces.hpp
+/// System `internal_forces` — the internal acceleration a_int (the seed's −t_i) and the continuity rate D at
+/// x^n (seed eqs. 7-8; scheme.md §11). One generic gather loop over the fluid-fluid list and the mirror
+/// images, with the stabiliser (artificial viscosity, Lax-Friedrichs or two-shocks Riemann) and the optional
+/// MUSCL reconstruction as evaluators (fluxes/stabilisers.hpp):
+///   a_int,i = −Σ_j m_j [P̃_i χ^i ∇_iW(x_ij,h_i) + P̃_j χ^j ∇_iW(x_ij,h_j)] − Σ_images m^M (P̃_i + P̃_k) ∇_iW(x_ik,h_i)
+///   D_i = Σ_j χ^i V_j u_ij·∇_iW(x_ij,h_i) + Σ_images (m^M/ρ_i)(u_i − u_k)·∇_iW(x_ik,h_i)
+/// χ^i = [10⁻⁹ < r < κh_i]. Each pair is evaluated from both sides with the same symmetric coefficients, so
+/// momentum is conserved pairwise (to round-off) without atomics.
+///
+/// Reads:  fluid/position_x, position_y, velocity_x, velocity_y, mass, density, depth, smoothing_length,
+///         alpha, reference_mass, reference_smoothing_length, grad_* (with MUSCL); virtual/* (with walls);
+///         neighbours/fluid_fluid, fluid_virtual; solver/settings.
+/// Writes: fluid/internal_accel_x, internal_accel_y, continuity_rate.
+/// Phase:  fluxes.   Timing group: A(t).
+/// Choices (scheme.md §11.4, §11.6, §21.4): the image term is the full symmetric pair term for every
+/// stabiliser (the Riemann build of the code uses half of it, which leaves 51 % of the first-row pressure
+/// unbalanced); the image c̄ is c_i + |u_i| (the code's 0.5 + 2c_i is a typo); D uses the build-1/2 expression
+/// (un-reconstructed velocities) for every stabiliser (the Riemann build has sign errors there). Images are
+/// not reconstructed (their state is the particle's own).
+
+#include "engine/system.hpp"
+
+namespace swsph::systems {
+
+/// The internal-force system.
+class internal_forces final : public engine::system {
+ public:
+  /// `walls`: whether a virtual set exists.
+  explicit internal_forces(bool walls) : walls_(walls) {}
+  std::string name() const override { return "internal_forces"; }
+  engine::phase phase() const override { return engine::phase::fluxes; }
+  engine::timing_group group() const override { return engine::timing_group::acceleration; }
+  void declare(engine::access& a) const override;
+  void run(engine::step_context& ctx) override;
+
+ private:
+  bool walls_;
+};
+
+}  // namespace swsph::systems

@@ -1,0 +1,112 @@
+#pragma once
+/// \file stabilisers.hpp
+/// The three stabilisations of the seed as stateless evaluators (scheme.md §11), plugged into the one
+/// generic pair loop of `internal_forces`, and the MUSCL/minmod reconstruction (scheme.md §10).
+/// Each evaluator turns a pair state into the two pressure-like coefficients P̃_i, P̃_j of
+///   a_i −= m_j [P̃_i ∇_iW(x_ij, h_i) + P̃_j ∇_iW(x_ij, h_j)]
+/// (units of P/ρ²: m⁴ kg⁻¹ s⁻²), so the same loop serves every stabiliser.
+
+#include <algorithm>
+#include <cmath>
+
+#include "engine/real.hpp"
+
+namespace swsph::systems {
+
+/// What an evaluator sees of a pair; "left" is j, "right" is i, e points from j to i.
+struct pair_state {
+  real r, ex, ey;        ///< distance and unit vector e_ij
+  real dl, dr;           ///< reconstructed depths (left = j, right = i)
+  real ulx, uly;         ///< reconstructed velocity of the left state
+  real urx, ury;         ///< reconstructed velocity of the right state
+  real rho_i, rho_j;     ///< area densities
+  real p_i, p_j;         ///< 1/(Ω ρ²) = d_m/(α ρ) of i and j
+  real c_bar;            ///< max(c_i + |u_i|, c_j + |u_j|)
+  real h_bar;            ///< (h_i + h_j)/2
+};
+
+/// Constants every evaluator may need.
+struct flux_constants {
+  real g;         ///< gravity
+  real rho_w;     ///< water density
+  real eps2;      ///< ε² = (0.1 h0_max)²
+  real av_alpha;  ///< Monaghan α_Π
+};
+
+/// Coefficients (P̃_i, P̃_j) of one pair.
+struct pair_coefficients {
+  real ci, cj;
+};
+
+/// Two-shocks Riemann solver (Toro; seed eq. 8; scheme.md §11.3). Replaces both pressures by p* and carries
+/// no Π. Choices: one g for everything (the code uses 9.806 and ρ_w g = 9806 inside the solver, §21.2);
+/// a vacuum state (½(c_L + c_R) + ¼(v_L − v_R) ≤ 0) gives p* = 0 instead of a division by zero.
+struct riemann_two_shocks {
+  static constexpr const char* name = "riemann";
+  /// p* = ½ ρ_w g d*² for the pair's reconstructed states.
+  static real star_pressure(real dl, real dr, real vl, real vr, const flux_constants& k) {
+    const real cl = std::sqrt(k.g * dl), cr = std::sqrt(k.g * dr);
+    const real c0 = real(0.5) * (cl + cr) + real(0.25) * (vl - vr);
+    if (!(c0 > 0) || !(dl > 0) || !(dr > 0)) return 0;
+    const real d0 = c0 * c0 / k.g;
+    const real gl = std::sqrt(k.g * (d0 + dl) / (2 * d0 * dl));
+    const real gr = std::sqrt(k.g * (d0 + dr) / (2 * d0 * dr));
+    const real ds = std::max(real(0), (gl * dl + gr * dr + vl - vr) / (gl + gr));
+    return real(0.5) * k.rho_w * k.g * ds * ds;
+  }
+  pair_coefficients operator()(const pair_state& s, const flux_constants& k) const {
+    const real vl = s.ulx * s.ex + s.uly * s.ey, vr = s.urx * s.ex + s.ury * s.ey;
+    const real ps = star_pressure(s.dl, s.dr, vl, vr, k);
+    return {ps * s.p_i, ps * s.p_j};
+  }
+};
+
+/// Lax-Friedrichs flux (Ata & Soulaimani 2005; scheme.md §11.2): Π = −c̄ δ/(ρ̄ √(r² + ε²)) on every pair,
+/// δ = x_ij·(u^R − u^L). Pressure part P/(Ωρ²) = g/(2ρ_w Ω).
+struct lax_friedrichs {
+  static constexpr const char* name = "lax_friedrichs";
+  pair_coefficients operator()(const pair_state& s, const flux_constants& k) const {
+    const real delta = s.r * (s.ex * (s.urx - s.ulx) + s.ey * (s.ury - s.uly));
+    const real rho_bar = real(0.5) * (s.rho_i + s.rho_j);
+    const real pi = -s.c_bar * delta / (rho_bar * std::sqrt(s.r * s.r + k.eps2));
+    return pressure_plus(s, k, pi);
+  }
+  /// P/(Ωρ²) + Π/2 for both halves, with P = g ρ²/(2ρ_w) (so P_i p_i = g/(2ρ_w Ω_i)).
+  static pair_coefficients pressure_plus(const pair_state& s, const flux_constants& k, real pi) {
+    const real pi_i = k.g * s.rho_i * s.rho_i / (2 * k.rho_w) * s.p_i;
+    const real pj_j = k.g * s.rho_j * s.rho_j / (2 * k.rho_w) * s.p_j;
+    return {pi_i + real(0.5) * pi, pj_j + real(0.5) * pi};
+  }
+};
+
+/// Monaghan artificial viscosity (1992 form; scheme.md §11.2): for approaching pairs (δ ≤ 0)
+/// μ = h̄ δ/(r² + ε²), Π = −α_Π c̄ μ / ρ̄; else Π = 0. No quadratic term.
+struct artificial_viscosity {
+  static constexpr const char* name = "artificial_viscosity";
+  pair_coefficients operator()(const pair_state& s, const flux_constants& k) const {
+    const real delta = s.r * (s.ex * (s.urx - s.ulx) + s.ey * (s.ury - s.uly));
+    real pi = 0;
+    if (delta <= 0) {
+      const real mu = s.h_bar * delta / (s.r * s.r + k.eps2);
+      pi = -k.av_alpha * s.c_bar * mu / (real(0.5) * (s.rho_i + s.rho_j));
+    }
+    return lax_friedrichs::pressure_plus(s, k, pi);
+  }
+};
+
+/// Minmod limiter ψ(r) = max(0, min(1, r)).
+inline real minmod(real r) { return std::max(real(0), std::min(real(1), r)); }
+
+/// MUSCL reconstruction of one scalar on a pair (scheme.md §10): with Δ = φ_i − φ_j,
+/// φ^L = φ_j + ½ψ(r^L)Δ, φ^R = φ_i − ½ψ(r^R)Δ, r^L = (∇φ_j·x_ij)/Δ, r^R = (∇φ_i·x_ij)/Δ. A jump below
+/// `tiny` (relative to the values, scheme.md §21.3) counts as smooth (ψ = 1).
+inline void muscl(real phi_i, real phi_j, real proj_i, real proj_j, real& left, real& right) {
+  const real jump = phi_i - phi_j;
+  const real tiny = real(1e-10) * (std::abs(phi_i) + std::abs(phi_j)) + real(1e-30);
+  const real psi_l = std::abs(jump) <= tiny ? real(1) : minmod(proj_j / jump);
+  const real psi_r = std::abs(jump) <= tiny ? real(1) : minmod(proj_i / jump);
+  left = phi_j + real(0.5) * psi_l * jump;
+  right = phi_i - real(0.5) * psi_r * jump;
+}
+
+}  // namespace swsph::systems

@@ -1,0 +1,116 @@
+/// \file gradients.cpp
+/// α, correction matrix and corrected gradients (scheme.md §9.4, §10).
+
+#include "systems/gradients/gradients.hpp"
+
+#include <cmath>
+
+#include "components/neighbours.hpp"
+#include "components/particle.hpp"
+#include "components/shallow_water.hpp"
+#include "engine/neighbour_list.hpp"
+#include "engine/step_context.hpp"
+#include "systems/boundaries/virtual_images.hpp"
+#include "systems/solver/correction.hpp"
+#include "systems/solver/solver_settings.hpp"
+
+namespace swsph::systems {
+
+using namespace components;
+
+void gradients::declare(engine::access& a) const {
+  a.read<position_x>("fluid").read<position_y>("fluid").read<mass>("fluid").read<density>("fluid");
+  a.read<depth>("fluid").read<smoothing_length>("fluid").read<velocity_x>("fluid").read<velocity_y>("fluid");
+  a.read<reference_mass>("fluid").read<reference_smoothing_length>("fluid");
+  a.read_resource(neighbours::fluid_fluid).read_resource(settings_resource);
+  a.write<alpha>("fluid").write<correction_matrix>("fluid");
+  a.write<grad_depth_x>("fluid").write<grad_depth_y>("fluid").write<grad_u_x>("fluid").write<grad_u_y>("fluid");
+  a.write<grad_v_x>("fluid").write<grad_v_y>("fluid");
+  if (walls_) {
+    a.read<position_x>("virtual").read<position_y>("virtual").read<normal_x>("virtual").read<normal_y>("virtual");
+    a.read<wall_spacing>("virtual").read_resource(neighbours::fluid_virtual);
+  }
+}
+
+void gradients::run(engine::step_context& ctx) {
+  const auto& st = ctx.read_resource<solver_settings>(settings_resource);
+  auto x = ctx.read<position_x>("fluid");
+  auto y = ctx.read<position_y>("fluid");
+  auto m = ctx.read<mass>("fluid");
+  auto rho = ctx.read<density>("fluid");
+  auto d = ctx.read<depth>("fluid");
+  auto h = ctx.read<smoothing_length>("fluid");
+  auto u = ctx.read<velocity_x>("fluid");
+  auto v = ctx.read<velocity_y>("fluid");
+  auto mref = ctx.read<reference_mass>("fluid");
+  auto h0 = ctx.read<reference_smoothing_length>("fluid");
+  const auto& ff = ctx.read_resource<engine::neighbour_list>(neighbours::fluid_fluid);
+  auto al = ctx.write<alpha>("fluid");
+  auto L = ctx.write<correction_matrix>("fluid");
+  auto gdx = ctx.write<grad_depth_x>("fluid");
+  auto gdy = ctx.write<grad_depth_y>("fluid");
+  auto gux = ctx.write<grad_u_x>("fluid");
+  auto guy = ctx.write<grad_u_y>("fluid");
+  auto gvx = ctx.write<grad_v_x>("fluid");
+  auto gvy = ctx.write<grad_v_y>("fluid");
+  const engine::neighbour_list* fv = nullptr;
+  virtual_view vv;
+  if (walls_) {
+    fv = &ctx.read_resource<engine::neighbour_list>(neighbours::fluid_virtual);
+    vv = {ctx.read<position_x>("virtual"), ctx.read<position_y>("virtual"), ctx.read<normal_x>("virtual"),
+          ctx.read<normal_y>("virtual"), ctx.read<wall_spacing>("virtual")};
+  }
+  const int dim = st.dim;
+  const real image_factor = 2 * st.h_over_dx;
+  with_kernel(st.kernel, [&](auto kern) {
+    const real kappa = decltype(kern)::support;
+    engine::parallel_for(ctx.par(), x.size(), [&](std::size_t i) {
+      const real reach2 = kappa * kappa * h[i] * h[i];
+      matrix2 M = matrix2::Zero();
+      real a = 0, sd[2] = {0, 0}, su[2] = {0, 0}, sv[2] = {0, 0};
+      for (auto j : ff.of(i)) {
+        const real dx = x[i] - x[j], dy = y[i] - y[j];
+        const real r2 = dx * dx + dy * dy;
+        if (r2 >= reach2 || r2 <= real(1e-18)) continue;
+        const real r = std::sqrt(r2);
+        const real dw = kern.dw(r, h[i], dim);
+        a -= m[j] * r * dw;
+        const real Vj = m[j] / rho[j];
+        const real wx = dw * dx / r, wy = dw * dy / r;
+        M(0, 0) -= Vj * wx * dx;
+        M(0, 1) -= Vj * wx * dy;
+        M(1, 0) -= Vj * wy * dx;
+        M(1, 1) -= Vj * wy * dy;
+        const real ddd = Vj * (d[j] - d[i]), ddu = Vj * (u[j] - u[i]), ddv = Vj * (v[j] - v[i]);
+        sd[0] += ddd * wx;
+        sd[1] += ddd * wy;
+        su[0] += ddu * wx;
+        su[1] += ddu * wy;
+        sv[0] += ddv * wx;
+        sv[1] += ddv * wy;
+      }
+      if (walls_) {
+        const image_source src{x[i], y[i], u[i], v[i], h[i], h0[i], mref[i]};
+        for_each_image(vv, *fv, i, src, image_factor, [&](const mirror_image& im) {
+          const real dx = x[i] - im.x, dy = y[i] - im.y;
+          const real r2 = dx * dx + dy * dy;
+          if (r2 >= reach2 || r2 <= real(1e-18)) return;
+          const real r = std::sqrt(r2);
+          a -= im.mass * r * kern.dw(r, h[i], dim);
+        });
+      }
+      al[i] = a;
+      const matrix2 Li = invert_correction(M, dim);
+      L[i] = Li;
+      auto apply = [&](const real* s, real& gx, real& gy) {
+        gx = Li(0, 0) * s[0] + Li(0, 1) * s[1];
+        gy = dim == 2 ? Li(1, 0) * s[0] + Li(1, 1) * s[1] : real(0);
+      };
+      apply(sd, gdx[i], gdy[i]);
+      apply(su, gux[i], guy[i]);
+      apply(sv, gvx[i], gvy[i]);
+    });
+  });
+}
+
+}  // namespace swsph::systems

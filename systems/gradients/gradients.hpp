@@ -1,0 +1,37 @@
+#pragma once
+/// \file gradients.hpp
+/// System `gradients` — after the depth solve, at x^{n+1} (seed Algorithm 5, eq. 13; scheme.md §9.4, §10):
+///   α_i = −Σ_j m_j r W'(r, h_i) − Σ_images m^M r W'(r, h_i)      (final h, gather form)
+///   M_i = −Σ_j V_j ∇_iW(x_ij, h_i) ⊗ x_ij,  L_i = M_i⁻¹             (fluid-only correction matrix)
+///   ∇φ_i = L_i Σ_j V_j (φ_j − φ_i) ∇_iW(x_ij, h_i),  φ ∈ {u, v, d},  V_j = m_j/ρ_j,  r < κh_i
+/// One fused pass over the fluid-fluid list (α, M and the three gradients read the same neighbours).
+///
+/// Reads:  fluid/position_x, position_y, mass, density, depth, smoothing_length, velocity_x, velocity_y,
+///         reference_mass, reference_smoothing_length; virtual/* (with walls); neighbours/fluid_fluid,
+///         fluid_virtual; solver/settings.
+/// Writes: fluid/alpha, correction_matrix, grad_depth_{x,y}, grad_u_{x,y}, grad_v_{x,y}.
+/// Phase:  gradients.   Timing group: C(t).
+/// Choice (scheme.md §10 [!]): L and the gradients are always built, whichever density solver or splitting
+/// setting is used (the splitting build of the code leaves L = 0, so MUSCL is inert there). Images enter α
+/// only, as in the code.
+
+#include "engine/system.hpp"
+
+namespace swsph::systems {
+
+/// The gradients system.
+class gradients final : public engine::system {
+ public:
+  /// `walls`: whether a virtual set exists.
+  explicit gradients(bool walls) : walls_(walls) {}
+  std::string name() const override { return "gradients"; }
+  engine::phase phase() const override { return engine::phase::gradients; }
+  engine::timing_group group() const override { return engine::timing_group::depth; }
+  void declare(engine::access& a) const override;
+  void run(engine::step_context& ctx) override;
+
+ private:
+  bool walls_;
+};
+
+}  // namespace swsph::systems

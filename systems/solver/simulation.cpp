@@ -1,0 +1,234 @@
+/// \file simulation.cpp
+/// Case set-up, initialisation pass and stepping.
+
+#include "systems/solver/simulation.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "components/neighbours.hpp"
+#include "components/particle.hpp"
+#include "components/shallow_water.hpp"
+#include "engine/error.hpp"
+#include "systems/bed_interpolation/bed_interpolation.hpp"
+#include "systems/cell_sort/cell_sort.hpp"
+#include "systems/commands/apply_commands.hpp"
+#include "systems/depth_newton/depth_newton.hpp"
+#include "systems/fluxes/internal_forces.hpp"
+#include "systems/gradients/gradients.hpp"
+#include "systems/integration/leapfrog.hpp"
+#include "systems/neighbour_search/neighbour_search.hpp"
+#include "systems/setup/initial_particles.hpp"
+#include "systems/sources/bed_sources.hpp"
+#include "systems/timestep/cfl_timestep.hpp"
+
+namespace swsph::systems {
+
+using namespace components;
+
+namespace {
+bool flag(const engine::parameters& p, const std::string& k) { return p.number(k, 0) != 0; }
+}  // namespace
+
+void register_solver_systems(engine::system_registry& r) {
+  r.add({"cell_sort", "keeps particle sets cell-sorted (every N steps or on displacement)", "builtin",
+         [](const engine::parameters& p) {
+           std::vector<std::string> sets{"fluid"};
+           if (flag(p, "walls")) sets.push_back("virtual");
+           if (flag(p, "bed")) sets.push_back("bed");
+           return std::make_unique<cell_sort>(sets, static_cast<real>(p.number("support", 2)),
+                                              cell_sort_policy{static_cast<int>(p.number("every_steps", 20)),
+                                                               p.number("displacement_fraction", 0.5)});
+         }});
+  r.add({"neighbour_search", "cell-linked CSR lists fluid->fluid/virtual/bed (seed Algorithm 3)", "builtin",
+         [](const engine::parameters& p) {
+           return std::make_unique<neighbour_search>(
+               "fluid", neighbour_search::standard_targets(flag(p, "walls"), false, flag(p, "bed")),
+               static_cast<real>(p.number("support", 2)), static_cast<real>(p.number("skin", 1)));
+         }});
+  r.add({"apply_commands", "applies deferred particle creation/deletion at a barrier", "builtin",
+         [](const engine::parameters&) { return std::make_unique<apply_commands>(std::vector<std::string>{"fluid"}); }});
+  r.add({"bed_interpolation", "Shepard bed, corrected gradient, curvature, Manning (seed eq. 5-6, 11-12)",
+         "builtin", [](const engine::parameters&) { return std::make_unique<bed_interpolation>(); }});
+  r.add({"depth_newton", "predictor + Newton-Raphson depth with variable h (seed eq. 2-3, Alg. 4)", "builtin",
+         [](const engine::parameters& p) { return std::make_unique<depth_newton>(flag(p, "walls")); }});
+  r.add({"gradients", "alpha, correction matrix, corrected gradients of u, v, d (seed eq. 13)", "builtin",
+         [](const engine::parameters& p) { return std::make_unique<gradients>(flag(p, "walls")); }});
+  r.add({"internal_forces", "momentum and continuity with AV / LF / two-shocks Riemann + MUSCL (eq. 7-8)",
+         "builtin", [](const engine::parameters& p) { return std::make_unique<internal_forces>(flag(p, "walls")); }});
+  r.add({"bed_sources", "slope, curvature and Manning friction (seed eq. 4)", "builtin",
+         [](const engine::parameters& p) { return std::make_unique<bed_sources>(flag(p, "bed")); }});
+  r.add({"cfl_timestep", "CFL time step with wall limit, landing on output times (seed eq. 10)", "builtin",
+         [](const engine::parameters& p) { return std::make_unique<cfl_timestep>(flag(p, "walls")); }});
+  r.add({"leapfrog", "variable-step leap-frog kick and drift (seed eq. 9)", "builtin",
+         [](const engine::parameters&) { return std::make_unique<leapfrog>(); }});
+}
+
+solver_settings settings_from_case(const case_config& c) {
+  solver_settings s;
+  s.dim = c.dimension;
+  s.kernel = kernel_from_name(c.kernel);
+  s.support = kernel_support(s.kernel);
+  s.gravity = static_cast<real>(c.gravity);
+  s.water_density = static_cast<real>(c.water_density);
+  s.stabiliser = stabiliser_from_name(c.stabiliser);
+  s.muscl = c.muscl;
+  s.viscosity_alpha = static_cast<real>(c.viscosity_alpha);
+  s.newton_tolerance = static_cast<real>(c.newton_tolerance);
+  s.newton_max_iterations = c.newton_max_iterations;
+  s.newton_every = c.newton_every;
+  s.friction_min_depth = static_cast<real>(c.friction_min_depth);
+  s.cfl = static_cast<real>(c.cfl);
+  s.dt_max = static_cast<real>(c.dt_max);
+  s.fixed_step = c.fixed_step;
+  s.h_over_dx = static_cast<real>(c.h_over_dx);
+  s.search_skin = static_cast<real>(c.search_skin);
+  s.h_cap_factor = static_cast<real>(c.h_cap_factor);
+  return s;
+}
+
+simulation::simulation(case_config c, engine::backend_kind backend, int threads,
+                       const engine::system_registry& registry)
+    : case_(std::move(c)), registry_(registry) {
+  scheduler_ = engine::make_scheduler(backend, threads);
+  init_scheduler_ = engine::make_scheduler(backend, threads);
+  world_.emplace<solver_settings>(std::string(settings_resource), settings_from_case(case_));
+}
+
+engine::pipeline simulation::make_pipeline(bool initialisation) {
+  const auto& st = settings();
+  engine::parameters p;
+  p.set("walls", static_cast<std::int64_t>(has_walls()));
+  p.set("bed", static_cast<std::int64_t>(has_bed()));
+  p.set("support", static_cast<double>(st.support));
+  p.set("skin", static_cast<double>(st.search_skin));
+  p.set("every_steps", static_cast<std::int64_t>(case_.sort_every));
+  p.set("displacement_fraction", case_.sort_displacement);
+  engine::pipeline pl;
+  std::vector<std::string> names;
+  if (!initialisation) names = {"internal_forces", "bed_sources", "cfl_timestep", "leapfrog", "apply_commands"};
+  for (const char* n : {"cell_sort", "neighbour_search"}) names.emplace_back(n);
+  if (has_bed()) names.emplace_back("bed_interpolation");
+  names.emplace_back("depth_newton");
+  names.emplace_back("gradients");
+  for (const auto& n : names) pl.add(registry_.find(n).make(p));
+  pl.build();
+  return pl;
+}
+
+void simulation::initialise() {
+  auto& fluid = world_.add_set("fluid");
+  std::vector<std::pair<bool, double>> init;
+  generate_fluid(case_, fluid, &init);
+  for (auto* col : {&fluid}) {
+    col->add<mass>();
+    col->add<reference_mass>();
+    col->add<density>();
+    col->add<depth>();
+    col->add<reference_depth>();
+    col->add<search_smoothing_length>();
+    col->add<alpha>();
+    col->add<continuity_rate>();
+    col->add<internal_accel_x>();
+    col->add<internal_accel_y>();
+    col->add<accel_x>();
+    col->add<accel_y>();
+    col->add<bed_elevation>();
+    col->add<bed_gradient_x>();
+    col->add<bed_gradient_y>();
+    col->add<bed_curvature>();
+    col->add<manning>();
+    col->add<correction_matrix>();
+    col->add<grad_depth_x>();
+    col->add<grad_depth_y>();
+    col->add<grad_u_x>();
+    col->add<grad_u_y>();
+    col->add<grad_v_x>();
+    col->add<grad_v_y>();
+  }
+  {
+    auto hs = fluid.get<search_smoothing_length>();
+    auto h = fluid.get<smoothing_length>();
+    std::copy(h.begin(), h.end(), hs.begin());
+  }
+  if (has_walls()) generate_walls(case_, world_.add_set("virtual"));
+  auto& st = world_.get<solver_settings>(settings_resource);
+  if (has_bed()) {
+    auto& bed = world_.add_set("bed");
+    generate_bed(case_, bed);
+    // Bed at the fluid particles before the depth is known (scheme.md §5.2).
+    engine::pipeline pre;
+    engine::parameters p;
+    p.set("bed", std::int64_t(1));
+    p.set("support", static_cast<double>(st.support));
+    pre.add(registry_.find("neighbour_search").make(p));
+    pre.add(registry_.find("bed_interpolation").make(p));
+    pre.build();
+    for (auto& n : pre.nodes()) n.sys->attach(world_);
+    auto s = engine::make_scheduler(engine::backend_kind::serial, 1);
+    s->prepare(pre);
+    s->run_step(world_);
+    world_.commands().apply(world_);  // particles without bed are gone
+    auto V = bed.get<area>();
+    const real vmin = *std::min_element(V.begin(), V.end());
+    st.bed_dt_length = st.h_over_dx * (st.dim == 2 ? std::sqrt(vmin) : vmin);
+  }
+  // Depth from surface or given depth; dry particles removed; masses (scheme.md §5.3).
+  {
+    auto ids = fluid.ids();
+    auto b = fluid.get<bed_elevation>();
+    auto A = fluid.get<area>();
+    auto d = fluid.get<depth>(), d0 = fluid.get<reference_depth>(), rho = fluid.get<density>();
+    auto m = fluid.get<mass>(), mref = fluid.get<reference_mass>();
+    std::vector<std::uint8_t> keep(fluid.size(), 1);
+    std::size_t dry = 0;
+    for (std::size_t i = 0; i < fluid.size(); ++i) {
+      const auto& [is_surface, value] = init[ids[i]];
+      const double di = is_surface ? value - static_cast<double>(b[i]) : value;
+      if (!(di > 0)) {
+        keep[i] = 0;
+        ++dry;
+        continue;
+      }
+      d[i] = d0[i] = static_cast<real>(di);
+      rho[i] = st.water_density * d[i];
+      m[i] = mref[i] = rho[i] * A[i];
+    }
+    if (dry) fluid.erase(keep);
+    if (fluid.size() == 0)
+      throw engine::input_error(case_.path + ": no wet fluid particle (every [[fluid]] block is dry over the bed)");
+  }
+  {
+    auto h0 = fluid.get<reference_smoothing_length>();
+    st.epsilon = real(0.1) * *std::max_element(h0.begin(), h0.end());
+  }
+  init_ = make_pipeline(true);
+  step_ = make_pipeline(false);
+  for (auto* pl : {&init_, &step_})
+    for (auto& n : pl->nodes()) n.sys->attach(world_);
+  init_scheduler_->prepare(init_);
+  init_scheduler_->run_step(world_);
+  scheduler_->prepare(step_);
+  scheduler_->add_observer(&profiler_);
+}
+
+void simulation::step(double stop) {
+  world_.clock().next_stop = stop;
+  scheduler_->run_step(world_);
+}
+
+void simulation::advance_to(double t) {
+  auto& clock = world_.clock();
+  const double tol = 1e-9 * std::max(1.0, std::abs(t));
+  while (clock.time < t - tol) step(t);
+  clock.time = std::max(clock.time, t);  // remove round-off so output times read exactly
+}
+
+double simulation::total_mass() {
+  auto m = world_.set("fluid").get<mass>();
+  return engine::parallel_reduce(
+      scheduler_->par(), m.size(), 0.0, [&](std::size_t i) { return static_cast<double>(m[i]); },
+      [](double a, double b) { return a + b; });
+}
+
+}  // namespace swsph::systems

@@ -1,0 +1,101 @@
+/// \file cfl_timestep.cpp
+/// CFL reduction and landing on stop times (scheme.md §13).
+
+#include "systems/timestep/cfl_timestep.hpp"
+
+#include <cmath>
+#include <limits>
+
+#include "components/neighbours.hpp"
+#include "components/particle.hpp"
+#include "components/shallow_water.hpp"
+#include "engine/error.hpp"
+#include "engine/neighbour_list.hpp"
+#include "engine/step_context.hpp"
+#include "systems/boundaries/virtual_images.hpp"
+#include "systems/solver/solver_settings.hpp"
+
+namespace swsph::systems {
+
+using namespace components;
+
+void cfl_timestep::declare(engine::access& a) const {
+  a.read<velocity_x>("fluid").read<velocity_y>("fluid").read<depth>("fluid").read<smoothing_length>("fluid");
+  a.read<position_x>("fluid").read<position_y>("fluid").read<reference_smoothing_length>("fluid");
+  a.read<engine::particle_id>("fluid").read_resource(settings_resource).write_resource("clock");
+  if (walls_) {
+    a.read<position_x>("virtual").read<position_y>("virtual").read<normal_x>("virtual").read<normal_y>("virtual");
+    a.read<wall_spacing>("virtual").read_resource(neighbours::fluid_virtual);
+  }
+}
+
+void cfl_timestep::run(engine::step_context& ctx) {
+  const auto& st = ctx.read_resource<solver_settings>(settings_resource);
+  auto u = ctx.read<velocity_x>("fluid");
+  auto v = ctx.read<velocity_y>("fluid");
+  auto d = ctx.read<depth>("fluid");
+  auto h = ctx.read<smoothing_length>("fluid");
+  auto x = ctx.read<position_x>("fluid");
+  auto y = ctx.read<position_y>("fluid");
+  auto h0 = ctx.read<reference_smoothing_length>("fluid");
+  auto ids = ctx.read<engine::particle_id>("fluid");
+  auto& clock = ctx.write_clock();
+  const engine::neighbour_list* fv = nullptr;
+  virtual_view vv;
+  if (walls_) {
+    fv = &ctx.read_resource<engine::neighbour_list>(neighbours::fluid_virtual);
+    vv = {ctx.read<position_x>("virtual"), ctx.read<position_y>("virtual"), ctx.read<normal_x>("virtual"),
+          ctx.read<normal_y>("virtual"), ctx.read<wall_spacing>("virtual")};
+  }
+  double dt = st.dt_max;
+  if (!st.fixed_step) {
+    const real g = st.gravity, kappa = st.support;
+    struct best {
+      real t;
+      std::size_t i;
+    };
+    const real inf = std::numeric_limits<real>::infinity();
+    const best b = engine::parallel_reduce(
+        ctx.par(), u.size(), best{inf, 0},
+        [&](std::size_t i) {
+          const real speed = std::sqrt(u[i] * u[i] + v[i] * v[i]);
+          const real len = st.bed_dt_length > 0 ? std::min(h[i], st.bed_dt_length) : h[i];
+          real t = len / (speed + std::sqrt(g * std::max(d[i], real(0))));
+          if (fv) {
+            const image_source src{x[i], y[i], u[i], v[i], h[i], h0[i], 0};
+            for_each_image(vv, *fv, i, src, 0, [&](const mirror_image& im) {
+              const real dx = x[i] - im.x, dy = y[i] - im.y;
+              const real r2 = dx * dx + dy * dy;
+              if (r2 >= kappa * kappa * h[i] * h[i] || r2 <= real(1e-18)) return;
+              const real r = std::sqrt(r2);
+              t = std::min(t, real(0.5) * r / (std::abs(u[i] * dx + v[i] * dy) / r + real(1e-10)));
+            });
+          }
+          if (!std::isfinite(t) && !std::isinf(t)) t = std::numeric_limits<real>::quiet_NaN();
+          return best{t, i};
+        },
+        [](best a, best c) {
+          if (std::isnan(a.t)) return a;
+          if (std::isnan(c.t)) return c;
+          return c.t < a.t ? c : a;
+        });
+    if (std::isnan(b.t))
+      throw engine::simulation_error("non-finite state at t = " + std::to_string(clock.time) + " s (step " +
+                                std::to_string(clock.step) + "): fluid particle id " + std::to_string(ids[b.i]) +
+                                " has depth " + std::to_string(d[b.i]) + ", velocity (" + std::to_string(u[b.i]) +
+                                ", " + std::to_string(v[b.i]) + ")");
+    dt = std::min<double>(dt, st.cfl * static_cast<double>(b.t));
+    if (!(dt > 1e-12 * std::max(1.0, clock.time)))
+      throw engine::simulation_error("time step collapsed to " + std::to_string(dt) + " s at t = " +
+                                     std::to_string(clock.time) + " s (step " + std::to_string(clock.step) +
+                                     "), limited by fluid particle id " + std::to_string(ids[b.i]) + " (h " +
+                                     std::to_string(h[b.i]) + " m, depth " + std::to_string(d[b.i]) + " m)");
+  }
+  const double to_stop = clock.next_stop - clock.time;
+  if (to_stop > 0 && dt > to_stop) dt = to_stop;
+  // Avoid a sliver step just before a stop: stretch by at most 1 % or split evenly.
+  else if (to_stop > 0 && to_stop - dt < 0.01 * dt) dt = to_stop;
+  clock.dt = dt;
+}
+
+}  // namespace swsph::systems

@@ -1,0 +1,37 @@
+#pragma once
+/// \file cfl_timestep.hpp
+/// System `cfl_timestep` — the time step of the seed's eq. 10 (scheme.md §13), a parallel min-reduction
+/// over the state at t^n:
+///   Δt = min(Δt_max, CFL·min_i min(h_i, c_h√V_b,min)/(|u_i| + c_i), CFL·τ_wall),
+///   τ_wall = min over images k of particle i within κh_i of 0.5 r_ik/(|u_i·e_ik| + 10⁻¹⁰),
+/// then shortened so the step lands exactly on the next stop (output time, end time) in clock.next_stop.
+/// A fixed step (`fixed_step`) uses Δt_max, also shortened to land on stops.
+///
+/// Reads:  fluid/velocity_x, velocity_y, depth, smoothing_length, position_x, position_y,
+///         reference_smoothing_length; virtual/* (with walls); neighbours/fluid_virtual; solver/settings.
+/// Writes: clock (dt).
+/// Phase:  timestep.   Timing group: A(t).
+/// Choices (scheme.md §13, §21.6-7): τ_wall is the time to cover half the distance to an image (the code's
+/// 0.5 r/(|u·x| + 10⁻¹⁰) has units s/m); a step is never of zero length (the code takes a zero step before
+/// every output); a non-finite Δt stops the run with the offending particle's id.
+
+#include "engine/system.hpp"
+
+namespace swsph::systems {
+
+/// The CFL time-step system.
+class cfl_timestep final : public engine::system {
+ public:
+  /// `walls`: whether a virtual set exists.
+  explicit cfl_timestep(bool walls) : walls_(walls) {}
+  std::string name() const override { return "cfl_timestep"; }
+  engine::phase phase() const override { return engine::phase::timestep; }
+  engine::timing_group group() const override { return engine::timing_group::acceleration; }
+  void declare(engine::access& a) const override;
+  void run(engine::step_context& ctx) override;
+
+ private:
+  bool walls_;
+};
+
+}  // namespace swsph::systems

@@ -1,0 +1,259 @@
+/// \file case_metrics.cpp
+/// Reference comparisons of the validation cases.
+
+#include "systems/validation/case_metrics.hpp"
+
+#include <Eigen/Dense>
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <numeric>
+
+#include "components/particle.hpp"
+#include "components/shallow_water.hpp"
+#include "engine/error.hpp"
+#include "systems/analytic/dam_break_solutions.hpp"
+
+namespace swsph::systems {
+
+using namespace components;
+
+namespace {
+std::string time_tag(double t) {
+  char buf[32];
+  if (std::abs(t - std::round(t)) < 1e-9)
+    std::snprintf(buf, sizeof buf, "%.0f", t);
+  else
+    std::snprintf(buf, sizeof buf, "%g", t);
+  std::string s = buf;
+  std::replace(s.begin(), s.end(), '.', 'p');
+  return s;
+}
+}  // namespace
+
+case_metrics::case_metrics(const case_config& c, std::string out_dir) : case_(c), out_dir_(std::move(out_dir)) {}
+
+std::string case_metrics::csv_path(const std::string& name) const { return out_dir_ + "/" + name; }
+
+void case_metrics::observe(simulation& sim, double t, bool final) {
+  const double m = sim.total_mass();
+  if (t == 0) {
+    mass0_ = m;
+    values_["particles_initial"] = static_cast<double>(sim.fluid_count());
+  }
+  const double drift = mass0_ > 0 ? std::abs(m - mass0_) / mass0_ : 0.0;
+  values_["mass_relative_drift"] = std::max(values_["mass_relative_drift"], drift);
+  values_["particles_final"] = static_cast<double>(sim.fluid_count());
+  const auto& type = case_.reference.type;
+  if ((type == "ritter" || type == "stoker") && t > 0) dam_break(sim, t, final ? "" : "_t" + time_tag(t));
+  if (type == "lake_at_rest" && t > 0) lake_at_rest(sim, t, final);
+  if (type == "thacker") thacker(sim, t, final);
+}
+
+void case_metrics::dam_break(simulation& sim, double t, const std::string& suffix) {
+  auto& f = sim.world().set("fluid");
+  auto x = f.get<position_x>();
+  auto d = f.get<depth>();
+  auto u = f.get<velocity_x>();
+  const auto& r = case_.reference;
+  const double g = case_.gravity;
+  const analytic::stoker_solution stoker(r.depth_left, r.depth_right, r.dam, g);
+  std::vector<std::size_t> order(x.size());
+  std::iota(order.begin(), order.end(), 0);
+  std::sort(order.begin(), order.end(), [&](auto a, auto b) { return x[a] < x[b]; });
+  std::vector<double> cd, ed, cs, es;
+  std::ofstream csv;
+  if (!out_dir_.empty()) {
+    csv.open(csv_path("profile" + (suffix.empty() ? "_t" + time_tag(t) : suffix) + ".csv"));
+    csv << "x,depth,speed,exact_depth,exact_speed,in_window\n";
+  }
+  for (auto i : order) {
+    const auto ex = r.type == "ritter" ? analytic::ritter(x[i], t, r.dam, r.depth_left, g) : stoker.at(x[i], t);
+    const bool in = ex.depth >= r.min_depth && ex.depth > 0;
+    if (in) {
+      cd.push_back(d[i]);
+      ed.push_back(ex.depth);
+      cs.push_back(std::abs(u[i]));
+      es.push_back(std::abs(ex.velocity));
+    }
+    if (csv.is_open())
+      csv << x[i] << "," << d[i] << "," << std::abs(u[i]) << "," << ex.depth << "," << std::abs(ex.velocity) << ","
+          << (in ? 1 : 0) << "\n";
+  }
+  // Pointwise relative errors only where the exact value is at least 5 % of its scale (h_left, √(g h_left)):
+  // |c − e|/|e| is meaningless where e → 0 (rarefaction head for the speed, the front for the depth).
+  const auto sd = analytic::compare(cd, ed, 0.05 * r.depth_left);
+  const auto ss = analytic::compare(cs, es, 0.05 * std::sqrt(g * r.depth_left));
+  auto l1 = [](const std::vector<double>& c, const std::vector<double>& e) {
+    double num = 0, den = 0;
+    for (std::size_t k = 0; k < c.size(); ++k) {
+      num += std::abs(c[k] - e[k]);
+      den += std::abs(e[k]);
+    }
+    return den > 0 ? num / den : 0.0;
+  };
+  values_["depth_relative_l1_error" + suffix] = l1(cd, ed);
+  values_["speed_relative_l1_error" + suffix] = l1(cs, es);
+  values_["depth_mean_absolute_error" + suffix] = sd.mean_abs;
+  values_["depth_mean_relative_error" + suffix] = sd.mean_rel;
+  values_["depth_error_std_dev" + suffix] = sd.std_dev;
+  values_["speed_mean_absolute_error" + suffix] = ss.mean_abs;
+  values_["speed_mean_relative_error" + suffix] = ss.mean_rel;
+  values_["speed_error_std_dev" + suffix] = ss.std_dev;
+  values_["samples" + suffix] = static_cast<double>(sd.count);
+  if (r.type == "stoker" && !order.empty()) {
+    // Shock: scanning from the right, where the depth first exceeds the mean of h* and h_r.
+    const double mid = 0.5 * (stoker.h_star + r.depth_right);
+    double xs = std::numeric_limits<double>::quiet_NaN();
+    for (std::size_t k = order.size() - 1; k > 0; --k) {
+      const auto a = order[k - 1], b = order[k];
+      if (d[a] >= mid && d[b] < mid) {
+        xs = x[a] + (mid - d[a]) * (x[b] - x[a]) / (d[b] - d[a]);
+        break;
+      }
+    }
+    const double dx_right = case_.fluid.back().spacing;
+    values_["shock_position_error_dx" + suffix] = (xs - (r.dam + stoker.shock_speed * t)) / dx_right;
+  }
+}
+
+void case_metrics::lake_at_rest(simulation& sim, double t, bool final) {
+  auto& f = sim.world().set("fluid");
+  auto d = f.get<depth>();
+  auto b = f.get<bed_elevation>();
+  auto u = f.get<velocity_x>();
+  auto v = f.get<velocity_y>();
+  double dev = 0, sp = 0;
+  for (std::size_t i = 0; i < d.size(); ++i) {
+    dev = std::max(dev, std::abs(static_cast<double>(b[i] + d[i]) - case_.reference.surface));
+    sp = std::max(sp, std::hypot(static_cast<double>(u[i]), static_cast<double>(v[i])));
+  }
+  series_.push_back({t, dev, sp});
+  values_["max_surface_deviation"] = std::max(values_["max_surface_deviation"], dev);
+  values_["max_speed"] = std::max(values_["max_speed"], sp);
+  if (!final) return;
+  values_["max_surface_deviation_final"] = dev;
+  values_["max_speed_final"] = sp;
+  const std::size_t half = series_.size() / 2;
+  double first = 0, second = 0;
+  for (std::size_t k = 0; k < series_.size(); ++k) {
+    double& slot = k < half ? first : second;
+    slot = std::max(slot, series_[k][1]);
+  }
+  values_["surface_deviation_growth"] = first > 0 ? second / first : 0.0;
+  if (!out_dir_.empty()) {
+    std::ofstream csv(csv_path("rest_series.csv"));
+    csv << "time,max_surface_deviation,max_speed\n";
+    for (const auto& row : series_) csv << row[0] << "," << row[1] << "," << row[2] << "\n";
+  }
+}
+
+bool interpolate_at(simulation& sim, double px, double py, double& depth_out, double& u_out, double& v_out) {
+  auto& f = sim.world().set("fluid");
+  auto x = f.get<position_x>();
+  auto y = f.get<position_y>();
+  auto h = f.get<smoothing_length>();
+  auto m = f.get<mass>();
+  auto rho = f.get<density>();
+  auto d = f.get<depth>();
+  auto u = f.get<velocity_x>();
+  auto v = f.get<velocity_y>();
+  const auto& st = sim.settings();
+  double S = 0, sd = 0, su = 0, sv = 0;
+  with_kernel(st.kernel, [&](auto kern) {
+    for (std::size_t j = 0; j < x.size(); ++j) {
+      const double r = std::hypot(px - x[j], py - y[j]);
+      if (r >= st.support * h[j]) continue;
+      const double w = kern.w(static_cast<real>(r), h[j], st.dim) * m[j] / rho[j];
+      S += w;
+      sd += w * d[j];
+      su += w * u[j];
+      sv += w * v[j];
+    }
+  });
+  if (!(S > 0)) return false;
+  depth_out = sd / S;
+  u_out = su / S;
+  v_out = sv / S;
+  return true;
+}
+
+void case_metrics::thacker(simulation& sim, double t, bool final) {
+  const auto& r = case_.reference;
+  analytic::thacker_solution ex;
+  ex.h0 = r.height;
+  ex.a = r.radius;
+  ex.zeta = r.amplitude;
+  ex.g = case_.gravity;
+  ex.xc = r.centre_x;
+  ex.yc = r.centre_y;
+  double dc = 0, uc = 0, vc = 0;
+  const bool ok = interpolate_at(sim, r.centre_x, r.centre_y, dc, uc, vc);
+  double ue = 0, ve = 0;
+  ex.velocity(t, ue, ve);
+  const double de = ex.depth(r.centre_x, r.centre_y, t);
+  const double rel = ok ? std::abs(dc - de) / de : 1.0;
+  const double sperr = ok ? std::hypot(uc - ue, vc - ve) : std::hypot(ue, ve);
+  // Plane fit of the surface over the wet interior.
+  auto& f = sim.world().set("fluid");
+  auto x = f.get<position_x>();
+  auto y = f.get<position_y>();
+  auto d = f.get<depth>();
+  auto b = f.get<bed_elevation>();
+  Eigen::Matrix3d AtA = Eigen::Matrix3d::Zero();
+  Eigen::Vector3d Atb = Eigen::Vector3d::Zero();
+  double dmin = 1e300;
+  std::size_t n = 0;
+  for (std::size_t i = 0; i < d.size(); ++i) {
+    dmin = std::min(dmin, static_cast<double>(d[i]));
+    if (d[i] < 0.05 * r.height) continue;
+    const Eigen::Vector3d row(1.0, x[i] - r.centre_x, y[i] - r.centre_y);
+    AtA += row * row.transpose();
+    Atb += row * static_cast<double>(b[i] + d[i]);
+    ++n;
+  }
+  double rms = 0;
+  if (n >= 3) {
+    const Eigen::Vector3d c = AtA.ldlt().solve(Atb);
+    for (std::size_t i = 0; i < d.size(); ++i) {
+      if (d[i] < 0.05 * r.height) continue;
+      const double fit = c(0) + c(1) * (x[i] - r.centre_x) + c(2) * (y[i] - r.centre_y);
+      rms += std::pow(static_cast<double>(b[i] + d[i]) - fit, 2);
+    }
+    rms = std::sqrt(rms / static_cast<double>(n));
+  }
+  series_.push_back({t, dc, de, uc, ue, vc, ve, rms});
+  values_["centre_depth_max_relative_error"] = std::max(values_["centre_depth_max_relative_error"], rel);
+  values_["centre_speed_max_error"] = std::max(values_["centre_speed_max_error"], sperr);
+  values_["surface_plane_rms_residual"] = std::max(values_["surface_plane_rms_residual"], rms);
+  values_["min_depth"] = values_.count("min_depth") ? std::min(values_["min_depth"], dmin) : dmin;
+  if (final && !out_dir_.empty()) {
+    std::ofstream csv(csv_path("centre_series.csv"));
+    csv << "time,centre_depth,exact_centre_depth,centre_u,exact_u,centre_v,exact_v,surface_plane_rms_residual\n";
+    for (const auto& row : series_)
+      for (std::size_t k = 0; k < row.size(); ++k) csv << row[k] << (k + 1 < row.size() ? "," : "\n");
+  }
+}
+
+void case_metrics::write_json() const {
+  if (out_dir_.empty()) return;
+  std::ofstream f(out_dir_ + "/metrics.json");
+  if (!f) throw engine::input_error("cannot write '" + out_dir_ + "/metrics.json'");
+  f << "{\n";
+  std::size_t k = 0;
+  for (const auto& [name, v] : values_) {
+    f << "  \"" << name << "\": ";
+    if (std::isfinite(v)) {
+      char buf[64];
+      std::snprintf(buf, sizeof buf, "%.10g", v);
+      f << buf;
+    } else {
+      f << "null";
+    }
+    f << (++k < values_.size() ? ",\n" : "\n");
+  }
+  f << "}\n";
+  if (!f) throw engine::input_error("error while writing '" + out_dir_ + "/metrics.json'");
+}
+
+}  // namespace swsph::systems

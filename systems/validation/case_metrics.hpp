@@ -1,0 +1,59 @@
+#pragma once
+/// \file case_metrics.hpp
+/// Comparison of a run with its case's reference (formula or data) at the output times, written as
+/// `metrics.json` (a flat object of snake_case names → numbers) plus CSVs of the profiles/series compared.
+///
+/// Metrics (the suffix `_t<s>` marks values at an output time other than the final one):
+///  - always: mass_relative_drift (max over outputs of |M(t) − M0|/M0), particles_initial, particles_final;
+///  - ritter / stoker (1-D dam breaks), over the particles with exact depth ≥ min_depth:
+///    depth_mean_absolute_error, depth_mean_relative_error, depth_error_std_dev, and the same for speed;
+///    the pointwise relative errors are averaged over the samples whose exact value is at least 5 % of its
+///    scale (h_left for depth, √(g h_left) for speed); depth_relative_l1_error and speed_relative_l1_error
+///    (Σ|c − e| / Σ|e|, no threshold); samples; stoker also
+///    shock_position_error_dx (computed − exact shock position, in units of the downstream spacing);
+///    CSV profile_t<s>.csv: x, depth, speed, exact_depth, exact_speed, in_window;
+///  - lake_at_rest: max_surface_deviation, max_speed (max over outputs), max_surface_deviation_final,
+///    max_speed_final, surface_deviation_growth (max over the second half of the outputs / first half);
+///    CSV rest_series.csv;
+///  - thacker: centre_depth_max_relative_error, centre_speed_max_error (m/s) over the outputs, against the
+///    exact solution; surface_plane_rms_residual (plane fit of η over particles deeper than 5 % of h0, max
+///    over outputs); min_depth; CSV centre_series.csv.
+
+#include <map>
+#include <string>
+#include <vector>
+
+#include "systems/solver/simulation.hpp"
+
+namespace swsph::systems {
+
+/// Accumulates a case's metrics over the run.
+class case_metrics {
+ public:
+  /// For case `c`, writing CSVs into `out_dir` (may be empty: no files).
+  case_metrics(const case_config& c, std::string out_dir);
+  /// Records the state at time `t` (call after initialisation with t = 0, and at each output stop).
+  void observe(simulation& sim, double t, bool final);
+  /// The metrics so far.
+  const std::map<std::string, double>& values() const { return values_; }
+  /// Writes metrics.json into the output directory; throws input_error if it cannot.
+  void write_json() const;
+
+ private:
+  void dam_break(simulation& sim, double t, const std::string& suffix);
+  void lake_at_rest(simulation& sim, double t, bool final);
+  void thacker(simulation& sim, double t, bool final);
+  std::string csv_path(const std::string& name) const;
+
+  case_config case_;
+  std::string out_dir_;
+  double mass0_ = 0;
+  std::map<std::string, double> values_;
+  std::vector<std::vector<double>> series_;  // per-output rows of the series metrics
+};
+
+/// Shepard SPH interpolation of depth and velocity at a point from the fluid particles (scatter form,
+/// kernel h_j): returns false if no particle reaches the point.
+bool interpolate_at(simulation& sim, double x, double y, double& depth, double& u, double& v);
+
+}  // namespace swsph::systems
