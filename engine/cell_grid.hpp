@@ -11,6 +11,7 @@
 #include <cstdint>
 #include <span>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "engine/parallel.hpp"
@@ -43,20 +44,29 @@ class cell_grid {
   /// Cell key (cy*nx + cx) of each point.
   std::span<const std::uint32_t> keys() const { return key_; }
 
-  /// Calls f(j) for every binned point j in the 3x3 cells around (x, y) (which may lie outside the grid).
+  /// Cell coordinates (unclamped, may lie outside the grid) of a point.
+  std::pair<long, long> cell_of(real x, real y) const {
+    return {static_cast<long>(std::floor((x - x0_) * inv_cell_)), static_cast<long>(std::floor((y - y0_) * inv_cell_))};
+  }
+  /// Calls f(j) for every binned point j in the (2R+1)x(2R+1) cells around (x, y) (which may lie outside
+  /// the grid); R = 1 is the usual 3x3 stencil.
   template <class F>
-  void for_each_candidate(real x, real y, F&& f) const {
+  void for_each_candidate(real x, real y, long R, F&& f) const {
     if (order_.empty()) return;
-    const auto cx = static_cast<long>(std::floor((x - x0_) * inv_cell_));
-    const auto cy = static_cast<long>(std::floor((y - y0_) * inv_cell_));
-    const long xa = std::max(0L, cx - 1), xb = std::min<long>(nx_ - 1, cx + 1);
-    const long ya = std::max(0L, cy - 1), yb = std::min<long>(ny_ - 1, cy + 1);
+    const auto [cx, cy] = cell_of(x, y);
+    const long xa = std::max(0L, cx - R), xb = std::min<long>(nx_ - 1, cx + R);
+    const long ya = std::max(0L, cy - R), yb = std::min<long>(ny_ - 1, cy + R);
     if (xa > xb || ya > yb) return;
     for (long r = ya; r <= yb; ++r) {
       const std::uint32_t b = start_[static_cast<std::size_t>(r * nx_ + xa)];
       const std::uint32_t e = start_[static_cast<std::size_t>(r * nx_ + xb + 1)];
       for (std::uint32_t k = b; k < e; ++k) f(order_[k]);
     }
+  }
+  /// The 3x3 stencil.
+  template <class F>
+  void for_each_candidate(real x, real y, F&& f) const {
+    for_each_candidate(x, y, 1, std::forward<F>(f));
   }
 
  private:

@@ -13,3 +13,7 @@ swsph_add_test(test_neighbour_search systems/test_neighbour_search.cpp THREADS 1
 add_subdirectory(apps)
 swsph_add_test(test_kernels systems/test_kernels.cpp)
 swsph_add_test(test_dam_break_solutions systems/test_dam_break_solutions.cpp)
+swsph_add_test(test_bed_interpolation systems/test_bed_interpolation.cpp THREADS 1 2)
+swsph_add_test(test_depth_newton systems/test_depth_newton.cpp THREADS 1 2)
+swsph_add_test(test_gradients systems/test_gradients.cpp THREADS 1 2)
+swsph_add_test(test_internal_forces systems/test_internal_forces.cpp THREADS 1 2)

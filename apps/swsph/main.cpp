@@ -18,6 +18,8 @@
 
 #include "apps/swsph/search_benchmark.hpp"
 #include "components/neighbours.hpp"
+#include "components/particle.hpp"
+#include "components/shallow_water.hpp"
 #include "engine/error.hpp"
 #include "engine/neighbour_list.hpp"
 #include "engine/profiler.hpp"
@@ -55,8 +57,23 @@ std::vector<std::string> split_list(const std::string& s) {
   return out;
 }
 
+/// Writes the fluid particles as CSV (id, x, y, u, v, depth, surface, h, mass).
+void write_particles_csv(systems::simulation& sim, const std::string& path) {
+  using namespace components;
+  auto& f = sim.world().set("fluid");
+  std::ofstream csv(path);
+  if (!csv) throw engine::input_error("cannot write '" + path + "'");
+  csv << "id,x,y,u,v,depth,surface,h,mass\n";
+  auto id = f.ids();
+  auto x = f.get<position_x>(), y = f.get<position_y>(), u = f.get<velocity_x>(), v = f.get<velocity_y>();
+  auto d = f.get<depth>(), b = f.get<bed_elevation>(), h = f.get<smoothing_length>(), m = f.get<mass>();
+  for (std::size_t i = 0; i < f.size(); ++i)
+    csv << id[i] << "," << x[i] << "," << y[i] << "," << u[i] << "," << v[i] << "," << d[i] << "," << b[i] + d[i]
+        << "," << h[i] << "," << m[i] << "\n";
+}
+
 int cmd_run(const std::string& case_path, std::string out_dir, const common_options& o,
-            const std::vector<std::string>& sets, const std::string& trace, bool quiet) {
+            const std::vector<std::string>& sets, const std::string& trace, bool quiet, bool particles_csv) {
   const auto backend = engine::backend_from_name(o.backend);
   const int threads = resolved_threads(o.threads);
   const auto cfg = systems::load_case(case_path, sets);
@@ -96,6 +113,11 @@ int cmd_run(const std::string& case_path, std::string out_dir, const common_opti
       sim.advance_to(stops[k]);
       particle_steps += (sim.world().clock().step - steps_before) * n;
       metrics.observe(sim, stops[k], k + 1 == stops.size());
+      if (particles_csv) {
+        char name[64];
+        std::snprintf(name, sizeof name, "/particles_%04zu.csv", k + 1);
+        write_particles_csv(sim, out_dir + name);
+      }
       const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       if (!quiet)
         spdlog::info("t = {:.4g} / {:.4g} s, step {}, dt {:.3g} s, {} particles, {:.3g} particle-steps/s",
@@ -165,6 +187,8 @@ int main(int argc, char** argv) {
   run->add_option("case", case_path, "path to case.toml")->required();
   run->add_option("--out", out_dir, "output directory (default out/<case name>)");
   run->add_flag("--quiet", quiet, "no progress lines or timing table");
+  bool particles_csv = false;
+  run->add_flag("--particles-csv", particles_csv, "write the fluid particles as particles_NNNN.csv at each output");
   run->add_option("--threads", o.threads, "worker threads (default: all hardware threads)");
   run->add_option("--backend", o.backend, "serial, openmp or tbb")->capture_default_str();
   run->add_option("--set", sets, "override a case key: table.key=value (repeatable)");
@@ -195,7 +219,7 @@ int main(int argc, char** argv) {
     spdlog::set_level(lvl);
     if (o.threads < 0 || (run->count("--threads") && o.threads == 0))
       throw engine::input_error("--threads must be at least 1, got " + std::to_string(o.threads));
-    if (*run) return cmd_run(case_path, out_dir, o, sets, trace, quiet);
+    if (*run) return cmd_run(case_path, out_dir, o, sets, trace, quiet, particles_csv);
     if (*info) return cmd_info(info_case);
     if (*bench) {
       std::vector<std::size_t> sz;

@@ -34,9 +34,13 @@ void internal_forces::declare(engine::access& a) const {
 
 namespace {
 
-/// α as used in 1/Ω = d_m ρ/α; a non-positive α (possible with the super-Gaussian's negative lobe) falls back
-/// to Ω = 1 (scheme.md §9.5 [rec]).
-inline real safe_alpha(real a, real rho, real dm) { return a > real(1e-6) * dm * rho ? a : dm * rho; }
+/// α as used in 1/Ω = d_m ρ/α. Ω = 1 (α = d_m ρ) where the grad-h correction does not apply: a non-positive
+/// α (the super-Gaussian's negative lobe; scheme.md §9.5 [rec]) or a particle whose h sits at the cap
+/// (h no longer follows h(ρ), so ∂h/∂ρ = 0 — without this, two isolated thin particles close together get
+/// 1/Ω ~ 10² and are shot apart).
+inline real safe_alpha(real a, real rho, real dm, bool capped) {
+  return (a > real(1e-6) * dm * rho && !capped) ? a : dm * rho;
+}
 
 struct fluid_view {
   std::span<const real> x, y, u, v, m, rho, d, h, al, mref, h0, gdx, gdy, gux, guy, gvx, gvy;
@@ -55,7 +59,8 @@ void force_loop(engine::parallel& par, const fluid_view& f, const engine::neighb
   const real image_factor = 2 * st.h_over_dx;
   engine::parallel_for(par, f.x.size(), [&](std::size_t i) {
     const real hi = f.h[i], reach_i2 = kappa * kappa * hi * hi;
-    const real pi_i = dm / (safe_alpha(f.al[i], f.rho[i], dm) * f.rho[i]);
+    const real cap = st.h_cap_factor * (1 - real(1e-6));
+    const real pi_i = dm / (safe_alpha(f.al[i], f.rho[i], dm, hi >= cap * f.h0[i]) * f.rho[i]);
     const real ci = std::sqrt(k.g * f.d[i]) + std::sqrt(f.u[i] * f.u[i] + f.v[i] * f.v[i]);
     real axi = 0, ayi = 0, Di = 0;
     for (auto j : ff.of(i)) {
@@ -86,7 +91,7 @@ void force_loop(engine::parallel& par, const fluid_view& f, const engine::neighb
       s.rho_i = f.rho[i];
       s.rho_j = f.rho[j];
       s.p_i = pi_i;
-      s.p_j = dm / (safe_alpha(f.al[j], f.rho[j], dm) * f.rho[j]);
+      s.p_j = dm / (safe_alpha(f.al[j], f.rho[j], dm, hj >= cap * f.h0[j]) * f.rho[j]);
       s.c_bar = std::max(ci, std::sqrt(k.g * f.d[j]) + std::sqrt(f.u[j] * f.u[j] + f.v[j] * f.v[j]));
       s.h_bar = real(0.5) * (hi + hj);
       const auto c = stab(s, k);

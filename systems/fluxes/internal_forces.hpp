@@ -18,7 +18,8 @@
 /// stabiliser (the Riemann build of the code uses half of it, which leaves 51 % of the first-row pressure
 /// unbalanced); the image c̄ is c_i + |u_i| (the code's 0.5 + 2c_i is a typo); D uses the build-1/2 expression
 /// (un-reconstructed velocities) for every stabiliser (the Riemann build has sign errors there). Images are
-/// not reconstructed (their state is the particle's own).
+/// not reconstructed (their state is the particle's own). Ω = 1 for a particle whose h is at the cap of the
+/// depth solver or whose α is not positive (the grad-h factor assumes h = h(ρ)).
 
 #include "engine/system.hpp"
 

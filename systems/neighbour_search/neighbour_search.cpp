@@ -22,20 +22,52 @@ real max_of(engine::parallel& par, std::span<const real> v) {
 }
 }  // namespace
 
+real median_of(std::span<const real> v, std::vector<real>& scratch) {
+  if (v.empty()) return 0;
+  scratch.assign(v.begin(), v.end());
+  auto mid = scratch.begin() + static_cast<std::ptrdiff_t>(scratch.size() / 2);
+  std::nth_element(scratch.begin(), mid, scratch.end());
+  return *mid;
+}
+
 void neighbour_builder::build(engine::parallel& par, const point_cloud& src, const point_cloud& tgt,
                               search_criterion crit, real support, bool same_set, engine::neighbour_list& out,
                               const std::string& what, real skin_src, real skin_tgt) {
   const std::size_t n = src.x.size();
-  const real hs = (crit == search_criterion::target_h) ? real(0) : skin_src * max_of(par, src.h);
-  const real ht = (crit == search_criterion::source_h) ? real(0) : skin_tgt * max_of(par, tgt.h);
-  const real radius = support * std::max(hs, ht);
-  grid_.build(tgt.x, tgt.y, radius > 0 ? radius : real(1), par, what);
+  const bool uses_src_h = crit != search_criterion::target_h;
+  const bool uses_tgt_h = crit != search_criterion::source_h;
+  const real hs_max = uses_src_h ? skin_src * max_of(par, src.h) : real(0);
+  const real ht_max = uses_tgt_h ? skin_tgt * max_of(par, tgt.h) : real(0);
+  // Cells sized from the typical h (twice the median), not the largest: a few particles with a large h
+  // (a wet/dry front) would otherwise make every cell, and every stencil, huge. Particles with a larger
+  // support search a wider stencil themselves; targets with a larger support ("big" targets) are found from
+  // a second, coarse grid, so the symmetric criterion stays exact.
+  const real typical = uses_src_h ? skin_src * median_of(src.h, scratch_) : skin_tgt * median_of(tgt.h, scratch_);
+  const real h_all = std::max(hs_max, ht_max);
+  const real h_cell = typical > 0 ? std::min(h_all, 2 * typical) : h_all;
+  const real cell = support * h_cell > 0 ? support * h_cell : real(1);
+  grid_.build(tgt.x, tgt.y, cell, par, what);
+  const real c = grid_.cell_size();
+
+  big_.clear();
+  if (uses_tgt_h && support * ht_max > c)
+    for (std::uint32_t j = 0; j < tgt.x.size(); ++j)
+      if (support * skin_tgt * tgt.h[j] > c) big_.push_back(j);
+  big_x_.resize(big_.size());
+  big_y_.resize(big_.size());
+  for (std::size_t k = 0; k < big_.size(); ++k) {
+    big_x_[k] = tgt.x[big_[k]];
+    big_y_[k] = tgt.y[big_[k]];
+  }
+  if (!big_.empty()) big_grid_.build(big_x_, big_y_, support * ht_max, par, what);
 
   const std::size_t nblocks = (n + search_block - 1) / search_block;
   if (blocks_.size() < nblocks) blocks_.resize(nblocks);
   out.offset.resize(n + 1);
   out.offset[0] = 0;
   const real s2 = support * support;
+  const auto keys = grid_.keys();
+  const long nx = grid_.nx();
   par.for_range(nblocks, 1, [&](std::size_t b0, std::size_t b1) {
     for (std::size_t b = b0; b < b1; ++b) {
       auto& buf = blocks_[b];
@@ -43,9 +75,10 @@ void neighbour_builder::build(engine::parallel& par, const point_cloud& src, con
       const std::size_t last = std::min(n, (b + 1) * search_block);
       for (std::size_t i = b * search_block; i < last; ++i) {
         const real xi = src.x[i], yi = src.y[i];
-        const real hi = crit == search_criterion::target_h ? real(0) : skin_src * src.h[i];
+        const real hi = uses_src_h ? skin_src * src.h[i] : real(0);
+        const long R = uses_src_h ? std::max(1L, static_cast<long>(std::ceil(support * hi / c))) : 1L;
         std::uint32_t count = 0;
-        grid_.for_each_candidate(xi, yi, [&](std::uint32_t j) {
+        auto test = [&](std::uint32_t j) {
           if (same_set && j == i) return;
           const real dx = xi - tgt.x[j], dy = yi - tgt.y[j];
           const real r2 = dx * dx + dy * dy;
@@ -59,7 +92,19 @@ void neighbour_builder::build(engine::parallel& par, const point_cloud& src, con
             buf.push_back(j);
             ++count;
           }
-        });
+        };
+        grid_.for_each_candidate(xi, yi, R, test);
+        if (!big_.empty()) {
+          // Big targets outside the stencil just searched (those inside were tested above).
+          const auto [cx, cy] = grid_.cell_of(xi, yi);
+          big_grid_.for_each_candidate(xi, yi, [&](std::uint32_t k) {
+            const std::uint32_t j = big_[k];
+            const long jx = static_cast<long>(keys[j] % static_cast<std::uint32_t>(nx));
+            const long jy = static_cast<long>(keys[j] / static_cast<std::uint32_t>(nx));
+            if (std::abs(jx - cx) <= R && std::abs(jy - cy) <= R) return;
+            test(j);
+          });
+        }
         out.offset[i + 1] = count;
       }
     }

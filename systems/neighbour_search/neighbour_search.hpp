@@ -13,8 +13,10 @@
 ///   symmetric  r_ij < κ·max(h_i, h_j)  (fluid-fluid: both gather and scatter halves of a pair are seen);
 ///   source_h   r_ij < κ·h_i            (fluid-virtual, fluid-open boundary);
 ///   target_h   r_ij < κ·h_j            (fluid-bed: the bed particle's own h, scheme.md §8).
-/// Cells are sized from the current maximum interaction radius, so the 3x3 stencil is exact; self pairs are
-/// excluded, coincident distinct particles are kept. Lists are built in parallel per fixed block of sources
+/// Cells are sized from the typical interaction radius (κ·2·median h, at most κ·max h); a particle with a
+/// larger support searches a correspondingly wider stencil, and targets with a larger support are found
+/// through a second coarse grid, so every criterion is exact however much h varies. Self pairs are excluded,
+/// coincident distinct particles are kept. Lists are built in parallel per fixed block of sources
 /// and are identical (including order) under every backend and thread count.
 
 #include <string>
@@ -50,6 +52,9 @@ class neighbour_builder {
 
  private:
   engine::cell_grid grid_;
+  engine::cell_grid big_grid_;
+  std::vector<std::uint32_t> big_;
+  std::vector<real> big_x_, big_y_, scratch_;
   std::vector<std::vector<std::uint32_t>> blocks_;
 };
 

@@ -163,3 +163,13 @@ TEST_CASE("the system writes every declared list") {
           brute(f, bd, search_criterion::target_h, 2, false));
   }
 }
+
+TEST_CASE("a few particles with a huge h among many small ones (wet/dry front)") {
+  // Cells follow the typical h; the few large ones go through the wide-stencil and big-target paths.
+  auto c = random_cloud(2000, 2, 0.01, 0.012, 21);
+  for (std::size_t k = 0; k < 2000; k += 400) c.h[k] = real(0.3);
+  check_all(c, c, true);
+  auto one_d = random_cloud(1500, 1, 0.002, 0.003, 22);
+  one_d.h[7] = real(0.2);
+  check_all(one_d, one_d, true);
+}

@@ -1,0 +1,218 @@
+// Proves that depth_newton (scheme.md §9.1-9.2) recovers the depth of a uniform 1-D and 2-D lattice in a few
+// Newton iterations, that its update uses the exact derivative F' = (d_m R + α)/(d_m ρ) of F = ρ − S(ρ)
+// (Appendix A.3, checked by finite differences), that an isolated particle falls back to a finite positive
+// depth with h ≤ h_cap·h0, and that the results are bit-identical under every backend and thread count.
+#include <doctest/doctest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+#include "engine/profiler.hpp"
+#include "systems/depth_newton/depth_newton.hpp"
+#include "systems/kernels/kernels.hpp"
+#include "solver_test_world.hpp"
+
+using namespace swsph;
+using namespace swsph::components;
+
+namespace {
+
+constexpr real spacing = real(0.1);  // Δ
+constexpr real depth0 = 2;           // d [m]
+constexpr int side = 24;             // lattice particles per side (2-D) / 2.5·side in 1-D
+
+struct lattice {
+  std::vector<real> x, y;
+  std::vector<bool> interior;  // ≥ 5Δ from every lattice edge (beyond 2·skin·h of the edge particles' growth)
+};
+
+lattice make_lattice(int dim) {
+  lattice l;
+  const int nx = dim == 2 ? side : 5 * side / 2, ny = dim == 2 ? side : 1;
+  for (int j = 0; j < ny; ++j)
+    for (int i = 0; i < nx; ++i) {
+      l.x.push_back(spacing * (static_cast<real>(i) + real(0.5)));
+      l.y.push_back(dim == 2 ? spacing * (static_cast<real>(j) + real(0.5)) : real(0));
+      const bool in_x = i >= 5 && i < nx - 5, in_y = dim == 1 || (j >= 5 && j < ny - 5);
+      l.interior.push_back(in_x && in_y);
+    }
+  return l;
+}
+
+systems::solver_settings settings(int dim) {
+  systems::solver_settings st;
+  st.dim = dim;
+  return st;
+}
+
+/// A world holding the lattice (still water of depth 2 m, h = h0 = 1.2Δ, D = 0) and, optionally, one isolated
+/// particle of the same mass far away. Clock dt = 0 (no predictor).
+void make_world(engine::world& w, int dim, const lattice& l, bool isolated) {
+  const auto st = settings(dim);
+  test::put_settings(w, st);
+  auto x = l.x, y = l.y;
+  if (isolated) {
+    x.push_back(real(10));
+    y.push_back(dim == 2 ? real(10) : real(0));
+  }
+  auto& f = test::add_fluid(w, x.size());
+  test::still_water(f, x, y, spacing, dim == 2 ? spacing * spacing : spacing, depth0, st);
+  w.clock().dt = 0;
+}
+
+/// neighbour_search (skin 1.1) + depth_newton.
+void build(engine::pipeline& p, const systems::solver_settings& st) {
+  test::add_search(p, st, false, false, st.search_skin);
+  p.emplace<systems::depth_newton>(false);
+}
+
+/// S(ρ), α(ρ) of particle i at density ρ (h from the law), by brute force over the store (fluid sources only).
+struct sums {
+  double S, alpha, h;
+};
+sums summation(engine::world& w, std::size_t i, double rho, int dim) {
+  auto& f = w.set("fluid");
+  auto x = f.get<position_x>(), y = f.get<position_y>(), m = f.get<mass>();
+  auto h0 = f.get<reference_smoothing_length>(), d0 = f.get<reference_depth>();
+  const auto& st = w.get<systems::solver_settings>(systems::settings_resource);
+  const double h = h0[i] * std::pow(st.water_density * d0[i] / rho, 1.0 / dim);
+  const systems::cubic_spline k;
+  sums s{m[i] * k.w(0, static_cast<real>(h), dim), 0, h};
+  for (std::size_t j = 0; j < f.size(); ++j) {
+    if (j == i) continue;
+    const double dx = x[i] - x[j], dy = y[i] - y[j], r = std::sqrt(dx * dx + dy * dy);
+    if (r >= 2 * h) continue;
+    const auto kv = k.eval(static_cast<real>(r), static_cast<real>(h), dim);
+    s.S += m[j] * kv.w;
+    s.alpha -= m[j] * r * kv.dw;
+  }
+  return s;
+}
+
+void check_lattice(int dim) {
+  const auto l = make_lattice(dim);
+  const auto st = settings(dim);
+  const std::size_t iso = l.x.size();  // row of the isolated particle
+  std::vector<real> ref_rho, ref_h;
+  for (auto [backend, threads] : test::all_runs()) {
+    CAPTURE(engine::backend_name(backend));
+    CAPTURE(threads);
+    engine::world w;
+    make_world(w, dim, l, true);
+    engine::pipeline p;
+    build(p, st);
+    p.build();
+    for (auto& n : p.nodes()) n.sys->attach(w);
+    auto s = engine::make_scheduler(backend, threads);
+    engine::profiler prof;
+    s->add_observer(&prof);
+    s->prepare(p);
+    s->run_step(w);
+
+    auto& f = w.set("fluid");
+    auto d = f.get<depth>(), rho = f.get<density>(), h = f.get<smoothing_length>();
+    auto h0 = f.get<reference_smoothing_length>();
+    // Interior depth within 1 % of 2 m (measured deviation printed; a uniform lattice sum with h ≈ 1.2Δ is
+    // within ~1e-3 of ρw·d). The in-test residual |ρ − S(ρ)|/ρ is below the tolerance 1e-3.
+    double dev = 0, resid = 0;
+    for (std::size_t i = 0; i < l.x.size(); ++i) {
+      if (!l.interior[i]) continue;
+      dev = std::max(dev, std::abs(d[i] - depth0) / depth0);
+      const auto sm = summation(w, i, rho[i], dim);
+      resid = std::max(resid, std::abs(rho[i] - sm.S) / rho[i]);
+      CHECK(h[i] == doctest::Approx(sm.h).epsilon(1e-12));
+    }
+    const auto& c = prof.counters();
+    REQUIRE(c.count("newton_iterations") == 1);
+    REQUIRE(c.count("newton_max_iterations") == 1);
+    const double rebuilds = c.count("newton_researches") ? c.at("newton_researches").total : 0.0;
+    MESSAGE(dim << "-D lattice: interior max |d - 2|/2 = " << dev << ", residual " << resid << ", iterations "
+                << c.at("newton_iterations").total << " over " << f.size() << " particles, worst (edge) "
+                << c.at("newton_max_iterations").total << ", list rebuilds " << rebuilds);
+    CHECK(dev < 0.01);
+    CHECK(resid < st.newton_tolerance);
+
+    // Isolated particle: the Newton update gives ρ = 0 (α = 0), so it falls back to the fixed point ρ = S with
+    // h ≥ h0, capped at h_cap·h0: finite, positive, no NaN.
+    CHECK(std::isfinite(d[iso]));
+    CHECK(d[iso] > 0);
+    CHECK(h[iso] <= st.h_cap_factor * h0[iso] * (1 + 1e-12));
+    CHECK(h[iso] >= h0[iso]);
+    REQUIRE(c.count("newton_fallbacks") == 1);
+    CHECK(c.at("newton_fallbacks").total >= 1);
+    MESSAGE(dim << "-D isolated particle: d = " << d[iso] << " m, h/h0 = " << h[iso] / h0[iso]);
+
+    // Bit-identical under every backend and thread count.
+    if (ref_rho.empty()) {
+      ref_rho.assign(rho.begin(), rho.end());
+      ref_h.assign(h.begin(), h.end());
+    } else {
+      CHECK(std::equal(rho.begin(), rho.end(), ref_rho.begin()));
+      CHECK(std::equal(h.begin(), h.end(), ref_h.begin()));
+    }
+
+    // Iterations of the interior particles alone: restart them from ρ = factor·ρw·d0 while every other
+    // particle keeps its converged state (its sum does not depend on the others' densities, so it converges
+    // again at once). The worst particle of this solve is then an interior one: ≤ 4 updates at tol 1e-3
+    // (Appendix A.3: 2-3; the loop always takes one more update after convergence). factor = 1 is the
+    // initial state of a run; 0.8 and 1.25 are far starts.
+    for (double factor : {1.0, 0.8, 1.25}) {
+      CAPTURE(factor);
+      for (std::size_t i = 0; i < l.x.size(); ++i)
+        if (l.interior[i]) {
+          rho[i] = static_cast<real>(factor * st.water_density * depth0);
+          h[i] = h0[i];
+        }
+      prof.reset();
+      s->run_step(w);
+      REQUIRE(c.count("newton_max_iterations") == 1);
+      const double worst = c.at("newton_max_iterations").total;
+      MESSAGE(dim << "-D lattice, interior restarted at " << factor << " rho_w d0: worst " << worst
+                  << " iterations");
+      CHECK(worst <= 4);
+      for (std::size_t i = 0; i < l.x.size(); ++i)
+        if (l.interior[i]) CHECK(rho[i] == doctest::Approx(ref_rho[i]).epsilon(1e-6));
+    }
+  }
+}
+
+void check_derivative(int dim) {
+  // F(ρ) = ρ − S(ρ) with h(ρ) = h0 (ρ_ref/ρ)^{1/d_m}; central difference with δ = 1e-5 ρ vs the analytic
+  // F' = (d_m R + α)/(d_m ρ) of §9.2, at ρ/ρ_ref = 0.8, 1, 1.25 (both sides of the solution), at an interior
+  // particle. Tolerance 1e-6 relative (FD truncation ~δ², kernel pieces are smooth away from knots) [float:
+  // 1e-2].
+  const auto l = make_lattice(dim);
+  engine::world w;
+  make_world(w, dim, l, false);
+  std::size_t i = 0;
+  while (!l.interior[i]) ++i;
+  i += dim == 2 ? 3 + 3 * side : 7;  // a few rows/columns further in
+  const double rho_ref = 1000.0 * depth0;
+  for (double factor : {0.8, 1.0, 1.25}) {
+    CAPTURE(factor);
+    const double rho = factor * rho_ref, delta = 1e-5 * rho;
+    const auto a = summation(w, i, rho, dim);
+    const double R = rho - a.S;
+    const double analytic = (dim * R + a.alpha) / (dim * rho);
+    const double Fp = (rho + delta) - summation(w, i, rho + delta, dim).S;
+    const double Fm = (rho - delta) - summation(w, i, rho - delta, dim).S;
+    const double fd = (Fp - Fm) / (2 * delta);
+    CHECK(analytic == doctest::Approx(fd).epsilon(sizeof(real) == 8 ? 1e-6 : 1e-2));
+  }
+}
+
+}  // namespace
+
+TEST_CASE("2-D lattice converges to its depth in a few iterations; isolated particle stays finite") {
+  check_lattice(2);
+}
+
+TEST_CASE("1-D lattice converges to its depth in a few iterations; isolated particle stays finite") {
+  check_lattice(1);
+}
+
+TEST_CASE("Newton derivative matches a finite difference of rho - S(rho)") {
+  check_derivative(2);
+  check_derivative(1);
+}

@@ -1,0 +1,211 @@
+// Proves that internal_forces (scheme.md §11) conserves total momentum to round-off on a random cloud for every
+// stabiliser with and without MUSCL, that the two-shocks solver gives p* = P for equal states at rest and
+// p* > P for approaching ones (Appendix A.7), and that still water next to a straight wall of mirror images
+// (§15) has a first-row depth within 1 % of the interior and a nearly balanced first-row force (Appendix A.4),
+// under every backend.
+#include <doctest/doctest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "systems/depth_newton/depth_newton.hpp"
+#include "systems/fluxes/internal_forces.hpp"
+#include "systems/fluxes/stabilisers.hpp"
+#include "systems/gradients/gradients.hpp"
+#include "solver_test_world.hpp"
+
+using namespace swsph;
+using namespace swsph::components;
+
+namespace {
+
+using systems::stabiliser_kind;
+constexpr stabiliser_kind all_stabilisers[] = {stabiliser_kind::artificial_viscosity,
+                                               stabiliser_kind::lax_friedrichs, stabiliser_kind::riemann};
+
+/// Runs the state pass (search, optionally depth, then α/L/gradients) and then the force pass on `w`.
+void state_pass(engine::world& w, engine::backend_kind b, int threads, bool walls, bool with_depth) {
+  const auto& st = w.get<systems::solver_settings>(systems::settings_resource);
+  engine::pipeline p;
+  test::add_search(p, st, walls, false, st.search_skin);
+  if (with_depth) p.emplace<systems::depth_newton>(walls);
+  p.emplace<systems::gradients>(walls);
+  test::run_pipeline(w, p, b, threads);
+}
+
+void force_pass(engine::world& w, engine::backend_kind b, int threads, bool walls) {
+  engine::pipeline p;
+  p.emplace<systems::internal_forces>(walls);
+  test::run_pipeline(w, p, b, threads);
+}
+
+}  // namespace
+
+TEST_CASE("total momentum is conserved to round-off for every stabiliser, with and without MUSCL") {
+  // Random cloud (400 particles in [0,1]², h log-uniform in [0.04, 0.09], random masses, depths in [1, 3] m,
+  // velocities in [−1, 1]² m/s); α and the MUSCL gradients from the gradients system. Pairs are evaluated
+  // from both sides with the same symmetric coefficients, so |Σ m_i a_i| ≤ 1e-13·Σ m_i|a_i| [float: 1e-5].
+  const std::size_t n = 400;
+  std::mt19937 rng(41);
+  std::uniform_real_distribution<double> u01(0, 1), u11(-1, 1);
+  std::vector<real> px(n), py(n), ph(n), pm(n), pd(n), pu(n), pv(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    px[i] = static_cast<real>(u01(rng));
+    py[i] = static_cast<real>(u01(rng));
+    ph[i] = static_cast<real>(0.04 * std::pow(0.09 / 0.04, u01(rng)));
+    pd[i] = static_cast<real>(1 + 2 * u01(rng));
+    pm[i] = static_cast<real>(1000 * pd[i] * (0.5 + u01(rng)) * 0.05 * 0.05);
+    pu[i] = static_cast<real>(u11(rng));
+    pv[i] = static_cast<real>(u11(rng));
+  }
+  const double tol = sizeof(real) == 8 ? 1e-13 : 1e-5;
+  double worst = 0;
+  for (auto [backend, threads] : test::all_runs()) {
+    CAPTURE(engine::backend_name(backend));
+    CAPTURE(threads);
+    for (auto stab : all_stabilisers)
+      for (bool muscl : {false, true}) {
+        CAPTURE(systems::stabiliser_name(stab));
+        CAPTURE(muscl);
+        engine::world w;
+        systems::solver_settings st;
+        st.stabiliser = stab;
+        st.muscl = muscl;
+        st.epsilon = real(0.1 * 0.09);
+        test::put_settings(w, st);
+        auto& f = test::add_fluid(w, n);
+        std::copy(px.begin(), px.end(), f.get<position_x>().begin());
+        std::copy(py.begin(), py.end(), f.get<position_y>().begin());
+        std::copy(ph.begin(), ph.end(), f.get<smoothing_length>().begin());
+        std::copy(ph.begin(), ph.end(), f.get<reference_smoothing_length>().begin());
+        std::copy(pm.begin(), pm.end(), f.get<mass>().begin());
+        std::copy(pm.begin(), pm.end(), f.get<reference_mass>().begin());
+        std::copy(pd.begin(), pd.end(), f.get<depth>().begin());
+        std::copy(pu.begin(), pu.end(), f.get<velocity_x>().begin());
+        std::copy(pv.begin(), pv.end(), f.get<velocity_y>().begin());
+        auto rho = f.get<density>();
+        for (std::size_t i = 0; i < n; ++i) rho[i] = st.water_density * pd[i];
+        state_pass(w, backend, threads, false, false);
+        force_pass(w, backend, threads, false);
+        auto ax = f.get<internal_accel_x>(), ay = f.get<internal_accel_y>();
+        double sx = 0, sy = 0, sabs = 0;
+        for (std::size_t i = 0; i < n; ++i) {
+          sx += double(pm[i]) * ax[i];
+          sy += double(pm[i]) * ay[i];
+          sabs += double(pm[i]) * std::hypot(double(ax[i]), double(ay[i]));
+          REQUIRE(std::isfinite(ax[i]));
+        }
+        CHECK(sabs > 0);
+        CHECK(std::abs(sx) <= tol * sabs);
+        CHECK(std::abs(sy) <= tol * sabs);
+        worst = std::max({worst, std::abs(sx) / sabs, std::abs(sy) / sabs});
+      }
+  }
+  MESSAGE("worst |sum m a| / sum m|a| over stabilisers, MUSCL on/off, backends: " << worst);
+}
+
+TEST_CASE("two-shocks Riemann solver: equal states at rest give p* = P, approaching states p* > P") {
+  // Tolerance 1e-12 relative [float: 1e-5].
+  const systems::flux_constants k{real(9.81), real(1000), real(0), real(2)};
+  const double tol = sizeof(real) == 8 ? 1e-12 : 1e-5;
+  for (real d : {real(0.01), real(0.5), real(2), real(10)}) {
+    CAPTURE(d);
+    const double P = 0.5 * 1000 * 9.81 * double(d) * d;
+    const double ps = systems::riemann_two_shocks::star_pressure(d, d, 0, 0, k);
+    CHECK(ps == doctest::Approx(P).epsilon(tol));
+    // Moving together with the same velocity is still "at rest" relative to each other.
+    CHECK(systems::riemann_two_shocks::star_pressure(d, d, real(0.7), real(0.7), k) ==
+          doctest::Approx(P).epsilon(tol));
+    // Approaching (v_L > v_R: left moves right, right moves left) raises p*, receding lowers it.
+    CHECK(systems::riemann_two_shocks::star_pressure(d, d, real(0.3), real(-0.3), k) > P);
+    CHECK(systems::riemann_two_shocks::star_pressure(d, d, real(-0.3), real(0.3), k) < P);
+  }
+  // Unequal depths at rest: p* lies between the two pressures.
+  const double ps = systems::riemann_two_shocks::star_pressure(real(1), real(2), 0, 0, k);
+  CHECK(ps > 0.5 * 1000 * 9.81 * 1);
+  CHECK(ps < 0.5 * 1000 * 9.81 * 4);
+  // Vacuum (strong rarefaction) and dry states give 0, not a division by zero.
+  CHECK(systems::riemann_two_shocks::star_pressure(real(0.1), real(0.1), real(-10), real(10), k) == 0);
+  CHECK(systems::riemann_two_shocks::star_pressure(real(0), real(1), 0, 0, k) == 0);
+}
+
+TEST_CASE("still water next to a straight wall: first-row depth and force balance") {
+  // Fluid lattice 40 × 12 (Δ = 0.1 m, d = 2 m, h0 = 1.2Δ), first row Δ/2 above a wall of virtual particles on
+  // y = 0 (spacing Δv = Δ/2, normal (0, 1), image mass factor 2·1.2), wall extending 5Δ beyond the fluid.
+  // After one depth_newton + gradients pass (D = 0, dt = 0) in the 10 central columns:
+  //  * first-row depth within 1 % of the interior (rows 5-6) depth (scheme.md §15: 0.9994), printed with the
+  //    second row (0.9998) and the ratio without images;
+  //  * net first-row a_y with images ≤ 1.5 % of the one-sided value (the same force pass on the same state
+  //    without images), Appendix A.4's bound for builds 1/2, for all three stabilisers (the Riemann image term
+  //    here is the full symmetric one); measured ≈ 1.1 %, printed per stabiliser.
+  const real dx = real(0.1), d0 = 2;
+  const int nx = 40, ny = 12;
+  std::vector<real> fx, fy;
+  for (int j = 0; j < ny; ++j)
+    for (int i = 0; i < nx; ++i) {
+      fx.push_back(dx * (static_cast<real>(i) + real(0.5)));
+      fy.push_back(dx * (static_cast<real>(j) + real(0.5)));
+    }
+  auto row_mean = [&](std::span<const real> c, int j) {
+    double s = 0;
+    for (int i = 15; i < 25; ++i) s += c[std::size_t(j) * nx + i];
+    return s / 10;
+  };
+  auto row_absmax = [&](std::span<const real> c, int j) {
+    double s = 0;
+    for (int i = 15; i < 25; ++i) s = std::max(s, std::abs(double(c[std::size_t(j) * nx + i])));
+    return s;
+  };
+  for (auto [backend, threads] : test::all_runs()) {
+    CAPTURE(engine::backend_name(backend));
+    CAPTURE(threads);
+    for (bool images : {true, false}) {
+      CAPTURE(images);
+      engine::world w;
+      systems::solver_settings st;
+      st.epsilon = real(0.1) * st.h_over_dx * dx;
+      test::put_settings(w, st);
+      auto& f = test::add_fluid(w, fx.size());
+      test::still_water(f, fx, fy, dx, dx * dx, d0, st);
+      const int nv = static_cast<int>(std::lround((nx * dx + 10 * dx) / (dx / 2))) + 1;
+      auto& v = test::add_virtual(w, std::size_t(nv));
+      for (int k = 0; k < nv; ++k) {
+        v.get<position_x>()[k] = -5 * dx + static_cast<real>(k) * dx / 2;
+        v.get<position_y>()[k] = 0;
+        v.get<normal_x>()[k] = 0;
+        v.get<normal_y>()[k] = 1;
+        v.get<wall_spacing>()[k] = dx / 2;
+      }
+      state_pass(w, backend, threads, images, true);
+      auto d = f.get<depth>();
+      const double interior = 0.5 * (row_mean(d, 5) + row_mean(d, 6));
+      const double r1 = row_mean(d, 0) / interior, r2 = row_mean(d, 1) / interior;
+      const std::string label = images ? "with" : "without";
+      MESSAGE(label << " images: first-row depth / interior " << r1 << ", second row " << r2 << ", interior / d0 "
+                    << interior / d0);
+      if (!images) {
+        CHECK(r1 < 0.9);  // the images are what fills the first row (scheme.md: 0.7846 without)
+        continue;
+      }
+      CHECK(std::abs(r1 - 1) < 0.01);
+      CHECK(std::abs(r2 - 1) < 0.01);
+      for (auto stab : all_stabilisers) {
+        CAPTURE(systems::stabiliser_name(stab));
+        w.get<systems::solver_settings>(systems::settings_resource).stabiliser = stab;
+        force_pass(w, backend, threads, true);
+        auto ay = f.get<internal_accel_y>();
+        const double full = row_mean(ay, 0), full2 = row_mean(ay, 1), inner = row_absmax(ay, 5);
+        force_pass(w, backend, threads, false);  // same state, images left out: the one-sided force
+        const double one_sided = row_mean(ay, 0);
+        MESSAGE(systems::stabiliser_name(stab)
+                << ": first-row a_y with images " << full << " m/s², one-sided " << one_sided << " m/s², ratio "
+                << std::abs(full / one_sided) << "; second-row a_y " << full2 << ", interior max |a_y| " << inner);
+        CHECK(std::abs(one_sided) > 1);
+        CHECK(std::abs(full) <= 0.015 * std::abs(one_sided));
+      }
+    }
+  }
+}
