@@ -66,6 +66,8 @@ class step_context {
   std::pair<std::size_t, std::size_t> apply_commands();
   /// Number of particles in a set (always allowed: sizes only change at barriers).
   std::size_t size(std::string_view set) { return world_.has_set(set) ? world_.set(set).size() : 0; }
+  /// Structural epoch of a set (always allowed: it only changes at barriers); lets systems cache per-set data.
+  std::uint64_t epoch(std::string_view set) { return world_.set(set).epoch(); }
   /// Whether a set exists.
   bool has_set(std::string_view set) const { return world_.has_set(set); }
   /// Whether a resource exists.

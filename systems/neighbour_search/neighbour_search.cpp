@@ -32,7 +32,8 @@ real median_of(std::span<const real> v, std::vector<real>& scratch) {
 
 void neighbour_builder::build(engine::parallel& par, const point_cloud& src, const point_cloud& tgt,
                               search_criterion crit, real support, bool same_set, engine::neighbour_list& out,
-                              const std::string& what, real skin_src, real skin_tgt) {
+                              const std::string& what, real skin_src, real skin_tgt,
+                              const std::uint64_t* static_target_epoch) {
   const std::size_t n = src.x.size();
   const bool uses_src_h = crit != search_criterion::target_h;
   const bool uses_tgt_h = crit != search_criterion::source_h;
@@ -46,20 +47,31 @@ void neighbour_builder::build(engine::parallel& par, const point_cloud& src, con
   const real h_all = std::max(hs_max, ht_max);
   const real h_cell = typical > 0 ? std::min(h_all, 2 * typical) : h_all;
   const real cell = support * h_cell > 0 ? support * h_cell : real(1);
-  grid_.build(tgt.x, tgt.y, cell, par, what);
+  // Any cell size gives exact lists (stencils and the big-target test follow the actual cell), so a cached
+  // grid of a static set is kept while its cell is within a factor 2 of the ideal one.
+  const bool reuse = static_target_epoch && cached_ && *static_target_epoch == cached_epoch_ &&
+                     cached_cell_ >= real(0.5) * cell && cached_cell_ <= 2 * cell && grid_.keys().size() == tgt.x.size();
+  if (!reuse) {
+    grid_.build(tgt.x, tgt.y, cell, par, what);
+    cached_ = static_target_epoch != nullptr;
+    cached_epoch_ = static_target_epoch ? *static_target_epoch : 0;
+    cached_cell_ = cell;
+  }
   const real c = grid_.cell_size();
 
-  big_.clear();
-  if (uses_tgt_h && support * ht_max > c)
-    for (std::uint32_t j = 0; j < tgt.x.size(); ++j)
-      if (support * skin_tgt * tgt.h[j] > c) big_.push_back(j);
-  big_x_.resize(big_.size());
-  big_y_.resize(big_.size());
-  for (std::size_t k = 0; k < big_.size(); ++k) {
-    big_x_[k] = tgt.x[big_[k]];
-    big_y_[k] = tgt.y[big_[k]];
+  if (!reuse) {
+    big_.clear();
+    if (uses_tgt_h && support * ht_max > c)
+      for (std::uint32_t j = 0; j < tgt.x.size(); ++j)
+        if (support * skin_tgt * tgt.h[j] > c) big_.push_back(j);
+    big_x_.resize(big_.size());
+    big_y_.resize(big_.size());
+    for (std::size_t k = 0; k < big_.size(); ++k) {
+      big_x_[k] = tgt.x[big_[k]];
+      big_y_[k] = tgt.y[big_[k]];
+    }
+    if (!big_.empty()) big_grid_.build(big_x_, big_y_, support * ht_max, par, what);
   }
-  if (!big_.empty()) big_grid_.build(big_x_, big_y_, support * ht_max, par, what);
 
   const std::size_t nblocks = (n + search_block - 1) / search_block;
   if (blocks_.size() < nblocks) blocks_.resize(nblocks);
@@ -163,9 +175,12 @@ void neighbour_search::run(engine::step_context& ctx) {
     point_cloud tgt{ctx.read<position_x>(t.set), ctx.read<position_y>(t.set), {}};
     if (t.criterion != search_criterion::source_h) tgt.h = ctx.read<smoothing_length>(t.set);
     auto& list = ctx.write_resource<engine::neighbour_list>(t.resource);
-    const real skin_t = t.set == source_ ? skin_ : real(1);
-    builders_[k].build(ctx.par(), src, tgt, t.criterion, support_, t.set == source_, list, "set '" + t.set + "'",
-                       skin_, skin_t);
+    const bool same = t.set == source_;
+    const real skin_t = same ? skin_ : real(1);
+    // Sets other than the source do not move (walls, bed): their grid is cached by structural epoch.
+    const std::uint64_t epoch = ctx.epoch(t.set);
+    builders_[k].build(ctx.par(), src, tgt, t.criterion, support_, same, list, "set '" + t.set + "'", skin_, skin_t,
+                       same ? nullptr : &epoch);
     pairs += list.pairs();
   }
   if (skin_ != 1) {

@@ -43,10 +43,11 @@ class neighbour_builder {
  public:
   /// Builds `out` for sources `src` against targets `tgt`. `same_set` excludes i == j.
   /// `skin_src` / `skin_tgt` scale the source / target h in the criterion (lists that stay valid while h
-  /// grows by that factor; 1 = exact).
+  /// grows by that factor; 1 = exact). With `static_target_epoch` (a target set that does not move, e.g. bed
+  /// or walls) the target grid is rebuilt only when that epoch or the cell size changes.
   void build(engine::parallel& par, const point_cloud& src, const point_cloud& tgt, search_criterion crit,
              real support, bool same_set, engine::neighbour_list& out, const std::string& what = "targets",
-             real skin_src = 1, real skin_tgt = 1);
+             real skin_src = 1, real skin_tgt = 1, const std::uint64_t* static_target_epoch = nullptr);
   /// The target grid of the last build.
   const engine::cell_grid& grid() const { return grid_; }
 
@@ -56,6 +57,9 @@ class neighbour_builder {
   std::vector<std::uint32_t> big_;
   std::vector<real> big_x_, big_y_, scratch_;
   std::vector<std::vector<std::uint32_t>> blocks_;
+  bool cached_ = false;
+  std::uint64_t cached_epoch_ = 0;
+  real cached_cell_ = 0;
 };
 
 /// One target of the search.

@@ -152,14 +152,32 @@ void apply_override(toml::table& root, const std::string& file, const std::strin
   for (;;) {
     const auto dot = path.find('.', start);
     if (dot == std::string::npos) break;
-    const std::string part = path.substr(start, dot - start);
+    std::string part = path.substr(start, dot - start);
+    // "fluid[1]" addresses one table of an array of tables; "fluid" alone means every one of them is not
+    // supported (ambiguous): the index is required there.
+    std::optional<std::size_t> index;
+    if (const auto lb = part.find('['); lb != std::string::npos && part.back() == ']') {
+      const std::string num = part.substr(lb + 1, part.size() - lb - 2);
+      if (num.empty() || num.find_first_not_of("0123456789") != std::string::npos)
+        throw input_error("--set '" + ov + "': bad index in '" + part + "'");
+      index = std::stoul(num);
+      part = part.substr(0, lb);
+    }
     auto* sub = table->get(part);
     if (!sub) {
+      if (index) throw input_error(file + ": --set '" + ov + "': there is no [[" + part + "]] table");
       table->insert(part, toml::table{});
       sub = table->get(part);
     }
+    if (index) {
+      auto* arr = sub->as_array();
+      if (!arr || !arr->is_array_of_tables() || *index >= arr->size())
+        throw input_error(file + ": --set '" + ov + "': no table " + part + "[" + std::to_string(*index) + "]");
+      sub = arr->get(*index);
+    }
     if (!sub->is_table())
-      throw input_error(file + ": --set '" + ov + "': '" + part + "' is not a table (arrays of tables cannot be set)");
+      throw input_error(file + ": --set '" + ov + "': '" + part + "' is not a table (use " + part +
+                        "[N] for one of several [[" + part + "]] tables)");
     table = sub->as_table();
     start = dot + 1;
   }

@@ -121,7 +121,7 @@ void check_lattice(int dim) {
       dev = std::max(dev, std::abs(d[i] - depth0) / depth0);
       const auto sm = summation(w, i, rho[i], dim);
       resid = std::max(resid, std::abs(rho[i] - sm.S) / rho[i]);
-      CHECK(h[i] == doctest::Approx(sm.h).epsilon(1e-12));
+      CHECK(h[i] == doctest::Approx(sm.h).epsilon(sizeof(real) == 8 ? 1e-12 : 1e-5));  // h follows the law
     }
     const auto& c = prof.counters();
     REQUIRE(c.count("newton_iterations") == 1);
@@ -172,33 +172,53 @@ void check_lattice(int dim) {
                   << " iterations");
       CHECK(worst <= 4);
       for (std::size_t i = 0; i < l.x.size(); ++i)
-        if (l.interior[i]) CHECK(rho[i] == doctest::Approx(ref_rho[i]).epsilon(1e-6));
+        if (l.interior[i]) CHECK(rho[i] == doctest::Approx(ref_rho[i]).epsilon(sizeof(real) == 8 ? 1e-6 : 1e-4));
     }
   }
 }
 
 void check_derivative(int dim) {
-  // F(ρ) = ρ − S(ρ) with h(ρ) = h0 (ρ_ref/ρ)^{1/d_m}; central difference with δ = 1e-5 ρ vs the analytic
-  // F' = (d_m R + α)/(d_m ρ) of §9.2, at ρ/ρ_ref = 0.8, 1, 1.25 (both sides of the solution), at an interior
-  // particle. Tolerance 1e-6 relative (FD truncation ~δ², kernel pieces are smooth away from knots) [float:
-  // 1e-2].
+  // F(ρ) = ρ − S(ρ) with h(ρ) = h0 (ρ_ref/ρ)^{1/d_m}; central difference with δ = 1e-5 ρ [float: 1e-3 ρ] vs
+  // the analytic F' = (d_m R + α)/(d_m ρ) of §9.2, at ρ/ρ_ref = 0.8, 1, 1.25 (both sides of the solution), at
+  // an interior particle. Tolerance 1e-6 relative (FD truncation ~δ², the cubic spline is C² so its pieces
+  // join smoothly; measured ~1e-11) [float: 1e-2].
+  // Then the system itself: with k_max = 0 it takes exactly one update, which must be the Newton step
+  // ρ − F(ρ)/F'_FD computed here (1e-8 relative [float: 1e-3]). Lists and skin 2 so no h outgrows them.
   const auto l = make_lattice(dim);
-  engine::world w;
-  make_world(w, dim, l, false);
   std::size_t i = 0;
   while (!l.interior[i]) ++i;
   i += dim == 2 ? 3 + 3 * side : 7;  // a few rows/columns further in
+  REQUIRE(l.interior[i]);
   const double rho_ref = 1000.0 * depth0;
+  const bool dbl = sizeof(real) == 8;
   for (double factor : {0.8, 1.0, 1.25}) {
     CAPTURE(factor);
-    const double rho = factor * rho_ref, delta = 1e-5 * rho;
+    engine::world w;
+    make_world(w, dim, l, false);
+    const double rho = factor * rho_ref, delta = (dbl ? 1e-5 : 1e-3) * rho;
     const auto a = summation(w, i, rho, dim);
     const double R = rho - a.S;
     const double analytic = (dim * R + a.alpha) / (dim * rho);
     const double Fp = (rho + delta) - summation(w, i, rho + delta, dim).S;
     const double Fm = (rho - delta) - summation(w, i, rho - delta, dim).S;
     const double fd = (Fp - Fm) / (2 * delta);
-    CHECK(analytic == doctest::Approx(fd).epsilon(sizeof(real) == 8 ? 1e-6 : 1e-2));
+    MESSAGE(dim << "-D Newton derivative at " << factor << " rho_ref: analytic " << analytic << ", FD " << fd
+                << ", rel diff " << std::abs(analytic - fd) / std::abs(fd));
+    CHECK(analytic == doctest::Approx(fd).epsilon(dbl ? 1e-6 : 1e-2));
+
+    auto& st = w.get<systems::solver_settings>(systems::settings_resource);
+    st.newton_max_iterations = 0;
+    st.search_skin = 2;
+    auto rh = w.set("fluid").get<density>();
+    std::fill(rh.begin(), rh.end(), static_cast<real>(rho));
+    engine::pipeline p;
+    test::add_search(p, st, false, false, st.search_skin);
+    p.emplace<systems::depth_newton>(false);
+    engine::profiler prof;
+    test::run_pipeline(w, p, engine::backend_kind::serial, 1, &prof);
+    CHECK(prof.counters().count("newton_researches") == 0);
+    const double expected = rho - (rho - a.S) / fd;
+    CHECK(rh[i] == doctest::Approx(expected).epsilon(dbl ? 1e-8 : 1e-3));
   }
 }
 

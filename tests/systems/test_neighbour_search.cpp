@@ -154,13 +154,25 @@ TEST_CASE("the system writes every declared list") {
     for (auto& n : p.nodes()) n.sys->attach(w);
     auto s = engine::make_scheduler(b, test::test_threads());
     s->prepare(p);
-    s->run_step(w);
-    CHECK(listed(w.get<engine::neighbour_list>(neighbours::fluid_fluid)) ==
-          brute(f, f, search_criterion::symmetric, 2, true));
-    CHECK(listed(w.get<engine::neighbour_list>(neighbours::fluid_virtual)) ==
-          brute(f, v, search_criterion::source_h, 2, false));
-    CHECK(listed(w.get<engine::neighbour_list>(neighbours::fluid_bed)) ==
-          brute(f, bd, search_criterion::target_h, 2, false));
+    // Several steps with the fluid moving and growing h: the cached grids of the static sets (virtual, bed)
+    // must still give exact lists.
+    auto moved = f;
+    for (int step = 0; step < 3; ++step) {
+      s->run_step(w);
+      CHECK(listed(w.get<engine::neighbour_list>(neighbours::fluid_fluid)) ==
+            brute(moved, moved, search_criterion::symmetric, 2, true));
+      CHECK(listed(w.get<engine::neighbour_list>(neighbours::fluid_virtual)) ==
+            brute(moved, v, search_criterion::source_h, 2, false));
+      CHECK(listed(w.get<engine::neighbour_list>(neighbours::fluid_bed)) ==
+            brute(moved, bd, search_criterion::target_h, 2, false));
+      auto& st = w.set("fluid");
+      for (std::size_t i = 0; i < moved.x.size(); ++i) {
+        moved.x[i] += real(0.01) * static_cast<real>(step + 1);
+        moved.h[i] *= real(1.3);
+      }
+      std::copy(moved.x.begin(), moved.x.end(), st.get<position_x>().begin());
+      std::copy(moved.h.begin(), moved.h.end(), st.get<smoothing_length>().begin());
+    }
   }
 }
 

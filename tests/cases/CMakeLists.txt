@@ -1,0 +1,44 @@
+# Case regressions and validations: each runs `swsph run` on a bundled case and checks metrics.json.
+# Short ones run in the default suite; long ones carry the label `validation` (ctest -L validation).
+set(CASES ${PROJECT_SOURCE_DIR}/cases)
+
+# swsph_case_test(NAME CASE [LABEL validation] [ARGS --set a=b ...] CHECKS "m<v" ...)
+function(swsph_case_test name case)
+  cmake_parse_arguments(C "" "LABEL" "ARGS;CHECKS" ${ARGN})
+  add_test(NAME case_${name}
+           COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:swsph> -DCASE=${CASES}/${case}
+                   -DOUT=${CMAKE_CURRENT_BINARY_DIR}/${name} "-DARGS=${C_ARGS}" "-DCHECKS=${C_CHECKS}"
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/check_metrics.cmake)
+  if(C_LABEL)
+    set_tests_properties(case_${name} PROPERTIES LABELS ${C_LABEL})
+  endif()
+endfunction()
+
+# 1-D dry dam break vs Ritter (seed Table 1 goal for Riemann + B-spline: 0.92 % depth, 5.86 % speed).
+swsph_case_test(dam_break_1d_dry dam_break_1d_dry/case.toml CHECKS
+  "depth_mean_relative_error<0.0092" "speed_mean_relative_error<0.0586"
+  "depth_mean_absolute_error<0.06" "speed_mean_absolute_error<0.07" "mass_relative_drift<1e-12")
+swsph_case_test(dam_break_1d_dry_lax_friedrichs dam_break_1d_dry/case.toml
+  ARGS --set numerics.stabiliser=lax_friedrichs CHECKS
+  "depth_mean_relative_error<0.015" "speed_mean_relative_error<0.06" "mass_relative_drift<1e-12")
+swsph_case_test(dam_break_1d_dry_artificial_viscosity dam_break_1d_dry/case.toml
+  ARGS --set numerics.stabiliser=artificial_viscosity CHECKS
+  "depth_mean_relative_error<0.015" "speed_mean_relative_error<0.06" "mass_relative_drift<1e-12")
+# 1-D wet dam break vs Stoker (seed Table 2: mean absolute errors 0.053-0.061; goal <= 0.06).
+swsph_case_test(dam_break_1d_wet dam_break_1d_wet/case.toml CHECKS
+  "depth_mean_absolute_error<0.06" "speed_mean_absolute_error<0.06"
+  "depth_mean_absolute_error_t30<0.06" "speed_mean_absolute_error_t30<0.06"
+  "shock_position_error_dx<1" "shock_position_error_dx>-1" "mass_relative_drift<1e-12")
+# Lake at rest over a hump: well-balanced to 1e-3 m and 1e-3 m/s, not growing.
+swsph_case_test(lake_at_rest_hump lake_at_rest_hump/case.toml CHECKS
+  "max_surface_deviation<1e-3" "max_speed<1e-3" "surface_deviation_growth<1.5" "mass_relative_drift<1e-12")
+# Thacker basin: a coarse (100 m) quick run in the default suite, the case's 50 m run as a validation.
+# At 100 m a few detached thin shoreline particles are flung far up the paraboloid (see the case README), so
+# the coarse run's bed extends further out to keep them on the bed.
+swsph_case_test(thacker_basin_coarse thacker_basin/case.toml
+  ARGS --set fluid[0].spacing=100.0 --set bed.spacing=100.0 "--set" "bed.x=[-15000.0,25000.0]"
+       "--set" "bed.y=[-15000.0,25000.0]" CHECKS
+  "centre_depth_max_relative_error<0.03" "centre_speed_max_error<0.3" "min_depth>0" "mass_relative_drift<1e-12")
+swsph_case_test(thacker_basin thacker_basin/case.toml LABEL validation CHECKS
+  "centre_depth_max_relative_error<0.01" "centre_speed_max_error<0.1" "surface_plane_rms_residual<0.15"
+  "min_depth>0" "mass_relative_drift<1e-12")
