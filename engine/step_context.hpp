@@ -60,6 +60,11 @@ class step_context {
     check_write(std::string(name));
     return world_.template get<T>(name);
   }
+  /// Row of a particle id (needs a declared read of `set/particle_id`); throws lookup_error if not alive.
+  std::size_t row_of(std::string_view set, particle_id_t id) {
+    check_read(column_key(set, particle_id::label));
+    return world_.set(set).index_of(id);
+  }
   /// Whole store, for structural systems that declared `structural(set)`.
   particle_store& structural(std::string_view set);
   /// Applies the command buffer (structural systems only); returns (created, deleted).

@@ -2,6 +2,7 @@
 add_library(swsph_systems STATIC
   analytic/dam_break_solutions.cpp
   bed_interpolation/bed_interpolation.cpp
+  boundaries/wall_crossing_check.cpp
   cell_sort/cell_sort.cpp
   commands/apply_commands.cpp
   depth_newton/depth_newton.cpp
@@ -10,11 +11,15 @@ add_library(swsph_systems STATIC
   integration/leapfrog.cpp
   kernels/kernels.cpp
   neighbour_search/neighbour_search.cpp
+  output/atomic_file.cpp
+  output/raster_output.cpp
+  output/vtu_writer.cpp
   setup/case_file.cpp
   setup/initial_particles.cpp
   solver/simulation.cpp
   solver/solver_settings.cpp
   sources/bed_sources.cpp
+  splitting/particle_splitting.cpp
   timestep/cfl_timestep.cpp
   validation/case_metrics.cpp)
 target_link_libraries(swsph_systems PUBLIC swsph_engine Eigen3::Eigen tomlplusplus::tomlplusplus spdlog::spdlog)

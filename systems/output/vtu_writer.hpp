@@ -22,8 +22,8 @@ namespace swsph::systems {
 /// vtu_writable_columns) and a FieldData TimeValue = `time`. Throws engine::input_error naming the column
 /// and the store's columns for an unknown column or one of a type the writer cannot write, naming the set
 /// if it has no position_x, and naming the file if it cannot be written or renamed.
-void write_vtu(const std::string& path, const engine::particle_store& store, const std::vector<std::string>& columns,
-               double time);
+void write_vtu(const std::string& path, const engine::particle_store& store,
+               const std::vector<std::string>& columns, double time);
 
 /// The columns of `store` whose element type write_vtu can write, in registration order (what an empty
 /// column list writes).
@@ -36,7 +36,7 @@ class pvd_collection {
   /// A collection to be written at `path` (nothing is written until the first add).
   explicit pvd_collection(std::string path);
   /// Appends the data set `file_relative_to_pvd` at time `time` and rewrites the .pvd (tmp + rename);
-  /// throws engine::input_error naming the file if it cannot be written.
+  /// throws engine::input_error naming the file if it cannot be written (the entry is then not kept).
   void add(double time, const std::string& file_relative_to_pvd);
   /// Path of the .pvd file.
   const std::string& path() const { return path_; }
@@ -44,6 +44,8 @@ class pvd_collection {
   const std::vector<std::pair<double, std::string>>& entries() const { return entries_; }
 
  private:
+  void write_collection() const;
+
   std::string path_;
   std::vector<std::pair<double, std::string>> entries_;
 };

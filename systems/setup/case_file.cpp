@@ -237,6 +237,67 @@ std::pair<double, double> read_point(table_reader& t, const std::string& k) {
   return {(*v)[0], (*v)[1]};
 }
 
+/// A polyline wall: points = [[x, y], ...], fluid_side = "left" | "right" (of the direction of travel),
+/// closed (bool), spacing, extend_start / extend_end (open ends). Each segment gets its normal towards the
+/// fluid; at every interior vertex whose corner is concave seen from the fluid (interior angle <= 180 deg,
+/// i.e. the next segment turns towards the fluid) both segments get one extra particle beyond the vertex
+/// (scheme.md §4 corner markers).
+void read_polyline(table_reader& t, const toml::table& tab, case_config& c) {
+  t.mark("polyline");
+  auto* arr = tab.get("polyline")->as_array();
+  if (!arr || arr->size() < 2) t.fail("polyline", "an array of at least two [x, y] points");
+  std::vector<std::pair<double, double>> pts;
+  for (const auto& e : *arr) {
+    auto* p = e.as_array();
+    auto x = p && p->size() == 2 ? (*p)[0].value<double>() : std::nullopt;
+    auto y = p && p->size() == 2 ? (*p)[1].value<double>() : std::nullopt;
+    if (!x || !y || !std::isfinite(*x) || !std::isfinite(*y)) t.fail("polyline", "an array of [x, y] points");
+    pts.emplace_back(*x, *y);
+  }
+  const std::string side = t.text("fluid_side").value_or("");
+  if (side != "left" && side != "right") t.fail("fluid_side", "\"left\" or \"right\" of the direction of travel");
+  const bool closed = read_bool(t, tab, "closed", false);
+  const double spacing = t.positive("spacing", 0.5 * c.fluid.front().spacing);
+  const bool ext_start = read_bool(t, tab, "extend_start", false);
+  const bool ext_end = read_bool(t, tab, "extend_end", false);
+  t.finish();
+  if (closed && pts.size() < 3) t.fail("polyline", "at least three points for a closed polyline");
+  const std::size_t nseg = closed ? pts.size() : pts.size() - 1;
+  const double sgn = side == "left" ? 1.0 : -1.0;
+  std::vector<wall_segment> segs;
+  for (std::size_t k = 0; k < nseg; ++k) {
+    const auto [x0, y0] = pts[k];
+    const auto [x1, y1] = pts[(k + 1) % pts.size()];
+    const double len = std::hypot(x1 - x0, y1 - y0);
+    if (!(len > 0)) t.fail("polyline", "distinct consecutive points (point " + std::to_string(k + 1) + " repeats)");
+    wall_segment s;
+    s.x0 = x0;
+    s.y0 = y0;
+    s.x1 = x1;
+    s.y1 = y1;
+    s.nx = -sgn * (y1 - y0) / len;  // left normal of the direction (-ty, tx)
+    s.ny = sgn * (x1 - x0) / len;
+    s.spacing = spacing;
+    segs.push_back(s);
+  }
+  for (std::size_t k = 0; k < nseg; ++k) {
+    const bool has_next = closed || k + 1 < nseg;
+    if (!has_next) continue;
+    auto& a = segs[k];
+    auto& b = segs[(k + 1) % nseg];
+    const double tbx = b.x1 - b.x0, tby = b.y1 - b.y0;
+    if (a.nx * tbx + a.ny * tby > 1e-12 * std::hypot(tbx, tby)) {
+      a.extend_end = true;
+      b.extend_start = true;
+    }
+  }
+  if (!closed) {
+    segs.front().extend_start = segs.front().extend_start || ext_start;
+    segs.back().extend_end = segs.back().extend_end || ext_end;
+  }
+  for (auto& s : segs) c.walls.push_back(s);
+}
+
 }  // namespace
 
 case_config load_case(const std::string& path, const std::vector<std::string>& overrides) {
@@ -400,6 +461,10 @@ case_config load_case(const std::string& path, const std::vector<std::string>& o
     for (std::size_t w = 0; w < arr->size(); ++w) {
       const auto& tab = *(*arr)[w].as_table();
       table_reader t(path, "wall[" + std::to_string(w) + "]", tab);
+      if (two_d && tab.contains("polyline")) {
+        read_polyline(t, tab, c);
+        continue;
+      }
       wall_segment s;
       if (two_d) {
         std::tie(s.x0, s.y0) = read_point(t, "start");
@@ -480,11 +545,67 @@ case_config load_case(const std::string& path, const std::vector<std::string>& o
       r.radius = t.positive("radius");
       r.height = t.positive("height");
       r.amplitude = t.positive("amplitude");
+    } else if (r.type == "gauges") {
+      auto f = t.text("file");
+      if (!f) t.fail("file", "a CSV file of measured gauge series (the key is missing)");
+      r.file = (fs::path(path).parent_path() / *f).string();
+      if (!fs::exists(r.file, ec)) t.fail("file", "an existing file, but '" + r.file + "' does not exist");
+      r.arrival_depth = t.positive("arrival_depth", 0.005);
     } else if (r.type != "none") {
-      t.fail("type", "none, ritter, stoker, lake_at_rest or thacker, got '" + r.type + "'");
+      t.fail("type", "none, ritter, stoker, lake_at_rest, thacker or gauges, got '" + r.type + "'");
     }
     t.finish();
   }
+  if (auto* tab = section("splitting", false)) {
+    table_reader t(path, "splitting", *tab);
+    auto& sp = c.splitting;
+    sp.enabled = true;
+    sp.eta = t.positive("eta", 0.4);
+    sp.alpha = t.positive("alpha", 0.9);
+    sp.min_depth = read_nonneg(t, "min_depth", 1e-4);
+    sp.area_ratio = t.positive("area_ratio", 0.9);
+    t.mark("zone");
+    if (auto* node = tab->get("zone")) {
+      auto* arr = node->as_array();
+      if (!arr || !arr->is_array_of_tables()) t.fail("zone", "[[splitting.zone]] tables");
+      for (std::size_t z = 0; z < arr->size(); ++z) {
+        table_reader zt(path, "splitting.zone[" + std::to_string(z) + "]", *(*arr)[z].as_table());
+        splitting_config::zone zone{};
+        auto x = zt.range("x");
+        if (!x) zt.fail("x", "an array [min, max] (the key is missing)");
+        std::tie(zone.x_min, zone.x_max) = *x;
+        if (two_d) {
+          auto y = zt.range("y");
+          if (!y) zt.fail("y", "an array [min, max] (the key is missing)");
+          std::tie(zone.y_min, zone.y_max) = *y;
+        } else {
+          zone.y_min = -1;
+          zone.y_max = 1;
+        }
+        zone.area_ratio = zt.positive("area_ratio", sp.area_ratio);
+        zt.finish();
+        sp.zones.push_back(zone);
+      }
+    }
+    if (sp.zones.empty()) t.fail("zone", "at least one [[splitting.zone]]");
+    t.finish();
+  }
+  if (auto* arr = table_array("gauge")) {
+    for (std::size_t g = 0; g < arr->size(); ++g) {
+      table_reader t(path, "gauge[" + std::to_string(g) + "]", *(*arr)[g].as_table());
+      gauge_config gc;
+      gc.name = t.text("name").value_or("");
+      if (gc.name.empty() || gc.name.find_first_not_of("abcdefghijklmnopqrstuvwxyz0123456789_") != std::string::npos)
+        t.fail("name", "a snake_case name (a-z, 0-9, _)");
+      gc.x = t.required_number("x", "the gauge x in m");
+      gc.y = two_d ? t.required_number("y", "the gauge y in m") : 0.0;
+      gc.measured = t.text("measured").value_or(gc.name + "_m");
+      t.finish();
+      c.gauges.push_back(gc);
+    }
+  }
+  if (c.reference.type == "gauges" && c.gauges.empty())
+    throw input_error(path + ": [reference] type = \"gauges\" needs [[gauge]] tables");
   top.finish();
   return c;
 }

@@ -25,7 +25,13 @@
 ///   [[wall]]     1-D: x (m), normal (+1 or -1). 2-D: start = [x, y], end = [x, y], normal = [nx, ny] (into the
 ///                fluid), extend_start / extend_end (bool: one extra particle beyond that end, for corners with
 ///                an interior angle <= 180 deg). Both: spacing (m, default half the first fluid spacing).
-///   [reference]  type = none | ritter | stoker | lake_at_rest | thacker; ritter/stoker: dam (x0), depth_left,
+///   [splitting]  eta (0.4), alpha (0.9), min_depth (1e-4 m), area_ratio (0.9); [[splitting.zone]] x, y,
+///                area_ratio (default the table's)
+///   [[gauge]]    name, x, y (2-D), measured (column in the reference file, default "<name>_m"): depth /
+///                surface / velocity series written to gauges.csv at every output
+///   [reference]  type = none | ritter | stoker | lake_at_rest | thacker | gauges; gauges: file (CSV with
+///                time_s and <name>_m columns, relative to the case), arrival_depth (0.005 m);
+///                ritter/stoker: dam (x0), depth_left,
 ///                depth_right (stoker), min_depth (m: samples where the exact depth is below are left out);
 ///                lake_at_rest: surface; thacker: centre = [x, y], radius (a), height (h0), amplitude (ζ).
 /// Command-line overrides `--set table.key=value` are applied before validation (value parsed as TOML,
@@ -69,10 +75,32 @@ struct bed_config {
 
 /// The analytical or measured reference a case is compared with.
 struct reference_config {
-  std::string type = "none";               ///< none | ritter | stoker | lake_at_rest | thacker
+  std::string type = "none";               ///< none | ritter | stoker | lake_at_rest | thacker | gauges
+  std::string file;                        ///< gauges: measured series (CSV time_s, <gauge>_m ...)
+  double arrival_depth = 0.005;            ///< gauges: depth that marks the wave's arrival [m]
   double dam = 0, depth_left = 0, depth_right = 0, min_depth = 0;  ///< dam breaks
   double surface = 0;                      ///< lake at rest
   double centre_x = 0, centre_y = 0, radius = 0, height = 0, amplitude = 0;  ///< Thacker
+};
+
+/// Particle splitting (scheme.md §17).
+struct splitting_config {
+  bool enabled = false;        ///< a [splitting] table is present
+  double eta = 0.4;            ///< daughter distance ratio ε
+  double alpha = 0.9;          ///< smoothing ratio α_s
+  double min_depth = 1e-4;     ///< minimum depth for splitting [m]
+  double area_ratio = 0.9;     ///< default trigger: area > ratio × largest initial area
+  struct zone {
+    double x_min, x_max, y_min, y_max, area_ratio;  ///< rectangle and its trigger ratio
+  };
+  std::vector<zone> zones;     ///< refinement zones
+};
+
+/// A point gauge (depth, surface, velocity time series).
+struct gauge_config {
+  std::string name;  ///< snake_case name (column prefix, metric prefix)
+  double x = 0, y = 0;  ///< position [m]
+  std::string measured;  ///< column of the measured series compared with it (default <name>_m)
 };
 
 /// A parsed, validated case.
@@ -107,6 +135,8 @@ struct case_config {
   std::vector<fluid_block> fluid;       ///< fluid blocks
   std::vector<wall_segment> walls;      ///< walls
   reference_config reference;           ///< reference for metrics
+  splitting_config splitting;           ///< particle splitting
+  std::vector<gauge_config> gauges;     ///< point gauges
 };
 
 /// Reads and validates `path` with `overrides` ("table.key=value"); throws engine::input_error.

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 #include "components/neighbours.hpp"
 #include "components/particle.hpp"
@@ -20,6 +21,8 @@
 #include "systems/neighbour_search/neighbour_search.hpp"
 #include "systems/setup/initial_particles.hpp"
 #include "systems/sources/bed_sources.hpp"
+#include "systems/splitting/particle_splitting.hpp"
+#include "systems/boundaries/wall_crossing_check.hpp"
 #include "systems/timestep/cfl_timestep.hpp"
 
 namespace swsph::systems {
@@ -62,6 +65,31 @@ void register_solver_systems(engine::system_registry& r) {
          [](const engine::parameters& p) { return std::make_unique<cfl_timestep>(flag(p, "walls")); }});
   r.add({"leapfrog", "variable-step leap-frog kick and drift (seed eq. 9)", "builtin",
          [](const engine::parameters&) { return std::make_unique<leapfrog>(); }});
+  r.add({"particle_splitting", "7-daughter hexagonal splitting in refinement zones (Vacondio et al. 2012)",
+         "builtin", [](const engine::parameters& p) {
+           splitting_settings s;
+           s.eta = p.number("eta", 0.4);
+           s.alpha = p.number("alpha", 0.9);
+           s.min_depth = p.number("min_depth", 1e-4);
+           // zones: "x_min,x_max,y_min,y_max,ratio;..."
+           std::string z = p.text("zones", "");
+           std::size_t a = 0;
+           while (a < z.size()) {
+             auto b = z.find(';', a);
+             if (b == std::string::npos) b = z.size();
+             refinement_zone rz{};
+             if (std::sscanf(z.substr(a, b - a).c_str(), "%lf,%lf,%lf,%lf,%lf", &rz.x_min, &rz.x_max, &rz.y_min,
+                             &rz.y_max, &rz.area_ratio) != 5)
+               throw engine::input_error("particle_splitting: bad zone '" + z.substr(a, b - a) + "'");
+             s.zones.push_back(rz);
+             a = b + 1;
+           }
+           return std::make_unique<particle_splitting>(s);
+         }});
+  r.add({"wall_crossing_check", "counts fluid particles whose step crossed a wall (must stay 0)", "builtin",
+         [](const engine::parameters&) { return std::make_unique<wall_crossing_check>(); }});
+  r.add({"split_velocity", "per-family velocity rescale after a split (momentum exact)", "builtin",
+         [](const engine::parameters&) { return std::make_unique<split_velocity>(); }});
 }
 
 solver_settings settings_from_case(const case_config& c) {
@@ -104,12 +132,30 @@ engine::pipeline simulation::make_pipeline(bool initialisation) {
   p.set("skin", static_cast<double>(st.search_skin));
   p.set("every_steps", static_cast<std::int64_t>(case_.sort_every));
   p.set("displacement_fraction", case_.sort_displacement);
+  const auto& sp = case_.splitting;
+  const bool split = sp.enabled && !initialisation;
+  if (split) {
+    p.set("eta", sp.eta);
+    p.set("alpha", sp.alpha);
+    p.set("min_depth", sp.min_depth);
+    std::string zones;
+    char buf[160];
+    for (const auto& z : sp.zones) {
+      std::snprintf(buf, sizeof buf, "%.17g,%.17g,%.17g,%.17g,%.17g;", z.x_min, z.x_max, z.y_min, z.y_max,
+                    z.area_ratio);
+      zones += buf;
+    }
+    p.set("zones", zones);
+  }
   engine::pipeline pl;
   std::vector<std::string> names;
   if (!initialisation) names = {"internal_forces", "bed_sources", "cfl_timestep", "leapfrog", "apply_commands"};
+  if (!initialisation && has_walls()) names.emplace_back("wall_crossing_check");
+  if (split) names.emplace_back("particle_splitting");
   for (const char* n : {"cell_sort", "neighbour_search"}) names.emplace_back(n);
   if (has_bed()) names.emplace_back("bed_interpolation");
   names.emplace_back("depth_newton");
+  if (split) names.emplace_back("split_velocity");
   names.emplace_back("gradients");
   for (const auto& n : names) pl.add(registry_.find(n).make(p));
   pl.build();
@@ -151,7 +197,11 @@ void simulation::initialise() {
     auto h = fluid.get<smoothing_length>();
     std::copy(h.begin(), h.end(), hs.begin());
   }
-  if (has_walls()) generate_walls(case_, world_.add_set("virtual"));
+  if (has_walls()) {
+    generate_walls(case_, world_.add_set("virtual"));
+    auto& lines = world_.emplace<std::vector<wall_line>>(wall_segments_resource);
+    for (const auto& w : case_.walls) lines.push_back({w.x0, w.y0, w.x1, w.y1});
+  }
   auto& st = world_.get<solver_settings>(settings_resource);
   if (has_bed()) {
     auto& bed = world_.add_set("bed");
@@ -208,6 +258,15 @@ void simulation::initialise() {
     for (auto& n : pl->nodes()) n.sys->attach(world_);
   init_scheduler_->prepare(init_);
   init_scheduler_->run_step(world_);
+  if (case_.splitting.enabled) {
+    // Split trigger: ratio × the largest particle area after the initial density solve (scheme.md §4).
+    auto m = fluid.get<mass>();
+    auto rho = fluid.get<density>();
+    double amax = 0;
+    for (std::size_t i = 0; i < fluid.size(); ++i) amax = std::max(amax, static_cast<double>(m[i] / rho[i]));
+    auto& node = step_.nodes()[step_.index_of("particle_splitting")];
+    static_cast<particle_splitting&>(*node.sys).settings().area_max0 = amax;
+  }
   scheduler_->prepare(step_);
   scheduler_->add_observer(&profiler_);
 }

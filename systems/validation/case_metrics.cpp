@@ -8,11 +8,13 @@
 #include <cmath>
 #include <fstream>
 #include <numeric>
+#include <sstream>
 
 #include "components/particle.hpp"
 #include "components/shallow_water.hpp"
 #include "engine/error.hpp"
 #include "systems/analytic/dam_break_solutions.hpp"
+#include "systems/setup/initial_particles.hpp"
 
 namespace swsph::systems {
 
@@ -40,6 +42,9 @@ void case_metrics::observe(simulation& sim, double t, bool final) {
   if (t == 0) {
     mass0_ = m;
     values_["particles_initial"] = static_cast<double>(sim.fluid_count());
+    auto& w = sim.world();
+    values_["virtual_particles"] = w.has_set("virtual") ? static_cast<double>(w.set("virtual").size()) : 0.0;
+    values_["bed_particles"] = w.has_set("bed") ? static_cast<double>(w.set("bed").size()) : 0.0;
   }
   const double drift = mass0_ > 0 ? std::abs(m - mass0_) / mass0_ : 0.0;
   values_["mass_relative_drift"] = std::max(values_["mass_relative_drift"], drift);
@@ -48,6 +53,111 @@ void case_metrics::observe(simulation& sim, double t, bool final) {
   if ((type == "ritter" || type == "stoker") && t > 0) dam_break(sim, t, final ? "" : "_t" + time_tag(t));
   if (type == "lake_at_rest" && t > 0) lake_at_rest(sim, t, final);
   if (type == "thacker") thacker(sim, t, final);
+  if (!case_.gauges.empty()) gauges(sim, t, final);
+  if (!case_.walls.empty()) {
+    const auto& c = sim.profiler().counters();
+    auto it = c.find("wall_crossings");
+    values_["wall_crossings"] = it == c.end() ? 0.0 : it->second.total;
+  }
+  if (case_.splitting.enabled) {
+    counts_.emplace_back(t, sim.fluid_count());
+    const auto& c = sim.profiler().counters();
+    auto it = c.find("splits");
+    values_["splits_total"] = it == c.end() ? 0.0 : it->second.total;
+    if (final && !out_dir_.empty()) {
+      std::ofstream csv(csv_path("particle_count.csv"));
+      csv << "time,particles\n";
+      for (const auto& [tt, n] : counts_) csv << tt << "," << n << "\n";
+    }
+  }
+}
+
+void case_metrics::gauges(simulation& sim, double t, bool final) {
+  std::vector<double> row{t};
+  for (const auto& g : case_.gauges) {
+    double d = 0, u = 0, v = 0;
+    const bool wet = interpolate_at(sim, g.x, g.y, d, u, v);
+    double b = 0;
+    if (case_.bed && case_.bed->profile != "file") b = bed_profile(*case_.bed, g.x, g.y);
+    row.insert(row.end(), {wet ? d : 0.0, wet ? b + d : b, wet ? u : 0.0, wet ? v : 0.0});
+  }
+  gauge_rows_.push_back(std::move(row));
+  if (!final) return;
+  if (!out_dir_.empty()) {
+    std::ofstream csv(csv_path("gauges.csv"));
+    csv << "time";
+    for (const auto& g : case_.gauges) csv << "," << g.name << "_depth," << g.name << "_surface," << g.name << "_u," << g.name << "_v";
+    csv << "\n";
+    for (const auto& r : gauge_rows_)
+      for (std::size_t k = 0; k < r.size(); ++k) csv << r[k] << (k + 1 < r.size() ? "," : "\n");
+  }
+  if (case_.reference.type == "gauges") compare_gauges();
+}
+
+void case_metrics::compare_gauges() {
+  const auto& path = case_.reference.file;
+  std::ifstream f(path);
+  if (!f) throw engine::input_error("cannot read measured gauges '" + path + "'");
+  std::string line;
+  std::getline(f, line);
+  std::vector<std::string> cols;
+  {
+    std::stringstream ss(line);
+    std::string c;
+    while (std::getline(ss, c, ',')) cols.push_back(c);
+  }
+  if (cols.empty() || cols[0] != "time_s") throw engine::input_error(path + ": first column must be time_s");
+  std::vector<std::vector<double>> data;  // rows
+  std::size_t lineno = 1;
+  while (std::getline(f, line)) {
+    ++lineno;
+    if (line.empty()) continue;
+    std::vector<double> r;
+    std::stringstream ss(line);
+    std::string c;
+    while (std::getline(ss, c, ',')) r.push_back(std::strtod(c.c_str(), nullptr));
+    if (r.size() != cols.size()) throw engine::input_error(path + ":" + std::to_string(lineno) + ": wrong column count");
+    data.push_back(std::move(r));
+  }
+  const double t_end = gauge_rows_.back()[0];
+  for (std::size_t g = 0; g < case_.gauges.size(); ++g) {
+    const auto& name = case_.gauges[g].name;
+    const auto& want = case_.gauges[g].measured;
+    const auto it = std::find(cols.begin(), cols.end(), want);
+    if (it == cols.end()) throw engine::input_error(path + ": no column '" + want + "' for gauge '" + name + "'");
+    const std::size_t col = static_cast<std::size_t>(it - cols.begin());
+    // Computed depth at time t by linear interpolation of the outputs.
+    auto computed = [&](double t) {
+      const auto& R = gauge_rows_;
+      auto hi = std::lower_bound(R.begin(), R.end(), t, [](const auto& r, double v) { return r[0] < v; });
+      if (hi == R.begin()) return (*hi)[1 + 4 * g];
+      if (hi == R.end()) return R.back()[1 + 4 * g];
+      auto lo = hi - 1;
+      const double w = ((*hi)[0] - (*lo)[0]) > 0 ? (t - (*lo)[0]) / ((*hi)[0] - (*lo)[0]) : 0.0;
+      return (1 - w) * (*lo)[1 + 4 * g] + w * (*hi)[1 + 4 * g];
+    };
+    double sum = 0, peak_e = 0, peak_c = 0;
+    std::size_t n = 0;
+    double arrive_e = -1, arrive_c = -1;
+    for (const auto& r : data) {
+      if (r[0] > t_end) break;
+      const double e = r[col], c = computed(r[0]);
+      sum += std::abs(c - e);
+      peak_e = std::max(peak_e, e);
+      ++n;
+      if (arrive_e < 0 && e > case_.reference.arrival_depth) arrive_e = r[0];
+    }
+    for (const auto& r : gauge_rows_) {
+      peak_c = std::max(peak_c, r[1 + 4 * g]);
+      if (arrive_c < 0 && r[1 + 4 * g] > case_.reference.arrival_depth) arrive_c = r[0];
+    }
+    values_[name + "_nmae"] = n && peak_e > 0 ? sum / static_cast<double>(n) / peak_e : 0.0;
+    values_[name + "_peak_error"] = peak_e > 0 ? (peak_c - peak_e) / peak_e : 0.0;
+    const bool dry_start = !data.empty() && data.front()[col] <= case_.reference.arrival_depth;
+    if (dry_start)
+      values_[name + "_arrival_error_s"] =
+          (arrive_c >= 0 && arrive_e >= 0) ? arrive_c - arrive_e : std::numeric_limits<double>::quiet_NaN();
+  }
 }
 
 void case_metrics::dam_break(simulation& sim, double t, const std::string& suffix) {

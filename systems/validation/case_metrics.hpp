@@ -4,7 +4,9 @@
 /// `metrics.json` (a flat object of snake_case names → numbers) plus CSVs of the profiles/series compared.
 ///
 /// Metrics (the suffix `_t<s>` marks values at an output time other than the final one):
-///  - always: mass_relative_drift (max over outputs of |M(t) − M0|/M0), particles_initial, particles_final;
+///  - with walls: wall_crossings (particle steps that crossed a wall segment; must be 0);
+///  - always: mass_relative_drift (max over outputs of |M(t) − M0|/M0), particles_initial, particles_final,
+///    virtual_particles, bed_particles;
 ///  - ritter / stoker (1-D dam breaks), over the particles with exact depth ≥ min_depth:
 ///    depth_mean_absolute_error, depth_mean_relative_error, depth_error_std_dev, and the same for speed;
 ///    the pointwise relative errors are averaged over the samples whose exact value is at least 5 % of its
@@ -15,6 +17,12 @@
 ///  - lake_at_rest: max_surface_deviation, max_speed (max over outputs), max_surface_deviation_final,
 ///    max_speed_final, surface_deviation_growth (max over the second half of the outputs / first half);
 ///    CSV rest_series.csv;
+///  - with [[gauge]]s: gauges.csv (time, then <name>_depth, <name>_surface, <name>_u, <name>_v per gauge), the
+///    Shepard-interpolated values at each output; with [splitting]: splits_total and particle_count.csv;
+///  - gauges (measured series): per gauge <name>_nmae (mean |c − e| over the measured samples in the run's
+///    time span, c linearly interpolated from the outputs, divided by the measured peak), <name>_peak_error
+///    ((max c − max e)/max e), <name>_arrival_error_s (first time the depth exceeds arrival_depth, computed −
+///    measured; only for gauges dry at t = 0);
 ///  - thacker: centre_depth_max_relative_error, centre_speed_max_error (m/s) over the outputs, against the
 ///    exact solution; surface_plane_rms_residual (plane fit of η over particles deeper than 5 % of h0, max
 ///    over outputs); min_depth; CSV centre_series.csv.
@@ -43,6 +51,8 @@ class case_metrics {
   void dam_break(simulation& sim, double t, const std::string& suffix);
   void lake_at_rest(simulation& sim, double t, bool final);
   void thacker(simulation& sim, double t, bool final);
+  void gauges(simulation& sim, double t, bool final);
+  void compare_gauges();
   std::string csv_path(const std::string& name) const;
 
   case_config case_;
@@ -50,6 +60,8 @@ class case_metrics {
   double mass0_ = 0;
   std::map<std::string, double> values_;
   std::vector<std::vector<double>> series_;  // per-output rows of the series metrics
+  std::vector<std::vector<double>> gauge_rows_;  // time, then depth/surface/u/v per gauge
+  std::vector<std::pair<double, std::size_t>> counts_;  // particle count per output
 };
 
 /// Shepard SPH interpolation of depth and velocity at a point from the fluid particles (scatter form,

@@ -42,3 +42,19 @@ swsph_case_test(thacker_basin_coarse thacker_basin/case.toml
 swsph_case_test(thacker_basin thacker_basin/case.toml LABEL validation CHECKS
   "centre_depth_max_relative_error<0.01" "centre_speed_max_error<0.1" "surface_plane_rms_residual<0.15"
   "min_depth>0" "mass_relative_drift<1e-12")
+
+# 2-D dry-bed dam break with splitting: a short run in the default suite (splits happen, mass is conserved
+# to round-off, no particle crosses a wall), the full runs as validations.
+swsph_case_test(dbdb_short dbdb/case.toml ARGS --set time.end=0.3 CHECKS
+  "particles_initial>4373" "particles_initial<4375" "splits_total>0" "wall_crossings<0.5" "mass_relative_drift<1e-12")
+swsph_case_test(dbdb dbdb/case.toml LABEL validation CHECKS
+  "particles_initial>4373" "particles_initial<4375" "splits_total>0" "wall_crossings<0.5" "mass_relative_drift<1e-12")
+swsph_case_test(dbdb_dx0.010 dbdb/case_dx0.010.toml LABEL validation CHECKS
+  "particles_initial>9800" "particles_initial<9802" "splits_total>0" "wall_crossings<0.5" "mass_relative_drift<1e-12")
+# Box obstacle vs the MARIN gauges (goal at 0.01 m: NMAE <= 10 % for H2 and H4; see the case README for
+# what is reached).
+swsph_case_test(box_obstacle_short box_obstacle/case.toml ARGS --set time.end=0.5 CHECKS
+  "particles_initial>12422" "particles_initial<12424" "wall_crossings<0.5" "mass_relative_drift<1e-12")
+swsph_case_test(box_obstacle box_obstacle/case.toml LABEL validation CHECKS
+  "h4_nmae<0.10" "h2_nmae<0.15" "h1_nmae<0.15" "h3_nmae<0.15" "h2_arrival_error_s<0.1" "h2_arrival_error_s>-0.1"
+  "wall_crossings<0.5" "mass_relative_drift<1e-12")

@@ -1,0 +1,168 @@
+/// \file raster_output.cpp
+/// Shepard interpolation of the fluid onto a square raster, running maxima, and ESRI ASCII grid files.
+
+#include "systems/output/raster_output.hpp"
+
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <limits>
+#include <ostream>
+#include <stdexcept>
+
+#include "engine/error.hpp"
+#include "systems/output/atomic_file.hpp"
+#include "systems/setup/initial_particles.hpp"
+
+namespace swsph::systems {
+
+namespace {
+
+constexpr double dry = std::numeric_limits<double>::quiet_NaN();
+
+/// Grid values with 10 significant digits ("%.10g"), NODATA for NaN.
+void put_value(std::ostream& os, double v) {
+  if (std::isnan(v)) v = raster_accumulator::nodata;
+  char buf[32];
+  const auto res = std::to_chars(buf, buf + sizeof buf, v, std::chars_format::general, 10);
+  os.write(buf, res.ptr - buf);
+}
+
+/// max(a, b) where NaN (dry) loses to any value.
+double wet_max(double a, double b) {
+  if (std::isnan(a)) return b;
+  if (std::isnan(b)) return a;
+  return std::max(a, b);
+}
+
+}  // namespace
+
+raster_grid raster_for_domain(double x_min, double x_max, double y_min, double y_max, double cell) {
+  if (!(cell > 0) || !std::isfinite(cell))
+    throw engine::input_error("raster: cell size must be positive and finite, got " + format_exact(cell));
+  for (const double v : {x_min, x_max, y_min, y_max})
+    if (!std::isfinite(v)) throw engine::input_error("raster: the domain extent must be finite");
+  if (x_max < x_min || y_max < y_min)
+    throw engine::input_error("raster: inverted domain [" + format_exact(x_min) + ", " + format_exact(x_max) +
+                              "] x [" + format_exact(y_min) + ", " + format_exact(y_max) + "]");
+  const double lx = x_max - x_min, ly = y_max - y_min;
+  raster_grid g;
+  g.nx = lattice_count(lx, cell);
+  g.ny = lattice_count(ly, cell);
+  g.cell = std::max(lx / static_cast<double>(g.nx), ly / static_cast<double>(g.ny));
+  if (!(g.cell > 0)) g.cell = cell;  // a single point
+  // Centre the raster on the domain (exact along the axis that set the cell).
+  const double cx = 0.5 * (x_min + x_max), cy = 0.5 * (y_min + y_max);
+  g.x0 = cx - 0.5 * static_cast<double>(g.nx - 1) * g.cell;
+  g.y0 = cy - 0.5 * static_cast<double>(g.ny - 1) * g.cell;
+  return g;
+}
+
+raster_accumulator::raster_accumulator(const raster_grid& grid, kernel_kind kernel, real support)
+    : grid_(grid), kernel_(kernel), support_(support) {
+  if (grid.nx == 0 || grid.ny == 0 || !(grid.cell > 0) || !std::isfinite(grid.cell))
+    throw engine::input_error("raster: the grid needs at least one node and a positive cell size");
+  if (!(support > 0)) throw engine::input_error("raster: the kernel support factor must be positive");
+  const std::size_t nodes = grid.nx * grid.ny;
+  depth_.assign(nodes, dry);
+  speed_.assign(nodes, dry);
+  max_depth_.assign(nodes, dry);
+  max_speed_.assign(nodes, dry);
+}
+
+void raster_accumulator::sample(engine::parallel& par, std::span<const real> x, std::span<const real> y,
+                                std::span<const real> h, std::span<const real> mass,
+                                std::span<const real> density, std::span<const real> depth,
+                                std::span<const real> u, std::span<const real> v) {
+  const std::size_t n = x.size();
+  for (const std::size_t len :
+       {y.size(), h.size(), mass.size(), density.size(), depth.size(), u.size(), v.size()})
+    if (len != n)
+      throw std::invalid_argument("raster_accumulator::sample: particle spans of different lengths");
+  ++samples_;
+  if (n == 0) {
+    std::fill(depth_.begin(), depth_.end(), dry);
+    std::fill(speed_.begin(), speed_.end(), dry);
+    return;
+  }
+  const real h_max = engine::parallel_reduce(
+      par, n, real(0), [&](std::size_t j) { return h[j]; }, [](real a, real b) { return std::max(a, b); });
+  if (!(h_max > 0) || !std::isfinite(h_max))
+    throw std::invalid_argument("raster_accumulator::sample: smoothing lengths must be positive and finite");
+  // Cells of side >= κ·max h: every particle reaching a node lies in the node's 3x3 stencil.
+  bins_.build(x, y, support_ * h_max, par, "raster sample");
+
+  const raster_grid g = grid_;
+  const double kappa = support_;
+  with_kernel(kernel_, [&](auto kern) {
+    par.for_range(g.ny, 1, [&](std::size_t row_begin, std::size_t row_end) {
+      for (std::size_t jr = row_begin; jr < row_end; ++jr) {
+        const double py = g.y0 + static_cast<double>(jr) * g.cell;
+        for (std::size_t ir = 0; ir < g.nx; ++ir) {
+          const double px = g.x0 + static_cast<double>(ir) * g.cell;
+          double S = 0, sd = 0, su = 0, sv = 0;
+          bins_.for_each_candidate(static_cast<real>(px), static_cast<real>(py), [&](std::uint32_t j) {
+            if (!(density[j] > 0)) return;
+            const double dx = px - static_cast<double>(x[j]), dy = py - static_cast<double>(y[j]);
+            const double radius = kappa * static_cast<double>(h[j]);
+            const double r2 = dx * dx + dy * dy;
+            if (r2 >= radius * radius) return;
+            const double w = static_cast<double>(kern.template w<2>(static_cast<real>(std::sqrt(r2)), h[j])) *
+                             static_cast<double>(mass[j]) / static_cast<double>(density[j]);
+            S += w;
+            sd += w * static_cast<double>(depth[j]);
+            su += w * static_cast<double>(u[j]);
+            sv += w * static_cast<double>(v[j]);
+          });
+          const std::size_t k = jr * g.nx + ir;
+          if (S > 0.5) {
+            depth_[k] = sd / S;
+            speed_[k] = std::hypot(su / S, sv / S);
+            max_depth_[k] = wet_max(max_depth_[k], depth_[k]);
+            max_speed_[k] = wet_max(max_speed_[k], speed_[k]);
+          } else {
+            depth_[k] = dry;
+            speed_[k] = dry;
+          }
+        }
+      }
+    });
+  });
+}
+
+std::span<const double> raster_accumulator::values(raster_field which) const {
+  switch (which) {
+    case raster_field::depth:
+      return depth_;
+    case raster_field::speed:
+      return speed_;
+    case raster_field::max_depth:
+      return max_depth_;
+    case raster_field::max_speed:
+      return max_speed_;
+  }
+  throw std::invalid_argument("raster_accumulator: invalid raster_field value");
+}
+
+void raster_accumulator::write_asc(const std::string& path, raster_field which) const {
+  const auto vals = values(which);
+  const raster_grid& g = grid_;
+  write_file_atomically(path, [&](std::ostream& os) {
+    os << "ncols " << g.nx << "\n"
+       << "nrows " << g.ny << "\n"
+       << "xllcorner " << format_exact(g.x0 - 0.5 * g.cell) << "\n"
+       << "yllcorner " << format_exact(g.y0 - 0.5 * g.cell) << "\n"
+       << "cellsize " << format_exact(g.cell) << "\n"
+       << "NODATA_value " << format_exact(nodata) << "\n";
+    // ESRI order: the first data row is the northernmost.
+    for (std::size_t jr = g.ny; jr-- > 0;) {
+      for (std::size_t ir = 0; ir < g.nx; ++ir) {
+        if (ir) os << ' ';
+        put_value(os, vals[jr * g.nx + ir]);
+      }
+      os << '\n';
+    }
+  });
+}
+
+}  // namespace swsph::systems

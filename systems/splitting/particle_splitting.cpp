@@ -1,0 +1,120 @@
+/// \file particle_splitting.cpp
+/// Hexagonal 7-daughter splitting and the family velocity rescale (scheme.md §17).
+
+#include "systems/splitting/particle_splitting.hpp"
+
+#include <cmath>
+#include <numbers>
+
+#include "components/particle.hpp"
+#include "components/shallow_water.hpp"
+#include "engine/step_context.hpp"
+#include "engine/world.hpp"
+#include "systems/solver/solver_settings.hpp"
+
+namespace swsph::systems {
+
+using namespace components;
+
+void particle_splitting::declare(engine::access& a) const {
+  a.structural("fluid").read_resource(settings_resource).write_resource(split_families_resource);
+}
+
+void particle_splitting::attach(engine::world& w) {
+  if (!w.has(split_families_resource)) w.emplace<std::vector<split_family>>(split_families_resource);
+}
+
+void particle_splitting::run(engine::step_context& ctx) {
+  const auto& st = ctx.read_resource<solver_settings>(settings_resource);
+  auto& families = ctx.write_resource<std::vector<split_family>>(split_families_resource);
+  auto& f = ctx.structural("fluid");
+  const real rho_w = st.water_density;
+  candidates_.clear();
+  {
+    auto x = f.get<position_x>(), y = f.get<position_y>(), m = f.get<mass>(), d = f.get<depth>();
+    for (std::uint32_t i = 0; i < f.size(); ++i) {
+      if (!(d[i] > settings_.min_depth)) continue;
+      const double area = m[i] / (rho_w * d[i]);
+      for (const auto& z : settings_.zones)
+        if (x[i] > z.x_min && x[i] < z.x_max && y[i] > z.y_min && y[i] < z.y_max) {
+          if (area > z.area_ratio * settings_.area_max0) candidates_.push_back(i);
+          break;
+        }
+    }
+  }
+  for (const auto i : candidates_) {
+    split_family fam;
+    const real mP = f.get<mass>()[i];
+    const real hP = f.get<smoothing_length>()[i];
+    const real h0P = f.get<reference_smoothing_length>()[i];
+    const real uP = f.get<velocity_x>()[i], vP = f.get<velocity_y>()[i];
+    fam.centre = f.ids()[i];
+    fam.mass = mP;
+    fam.u = uP;
+    fam.v = vP;
+    fam.hu = f.get<half_velocity_x>()[i];
+    fam.hv = f.get<half_velocity_y>()[i];
+    const double theta0 = (std::abs(uP) > 1e-3 || std::abs(vP) > 1e-3) ? std::atan2(vP, uP) : 0.0;
+    const real mv = static_cast<real>(split_vertex_fraction) * mP;
+    const real xP = f.get<position_x>()[i], yP = f.get<position_y>()[i];
+    const real reach = static_cast<real>(settings_.eta) * hP;
+    const real as = static_cast<real>(settings_.alpha);
+    for (int k = 0; k < 6; ++k) {
+      const auto row = f.clone_row(i);  // every column inherited (plug-ins too)
+      const double th = theta0 + k * std::numbers::pi / 3;
+      f.get<position_x>()[row] = xP + reach * static_cast<real>(std::cos(th));
+      f.get<position_y>()[row] = yP + reach * static_cast<real>(std::sin(th));
+      f.get<mass>()[row] = mv;
+      f.get<reference_mass>()[row] = mP;
+      f.get<smoothing_length>()[row] = as * hP;
+      f.get<reference_smoothing_length>()[row] = as * h0P;
+      fam.daughters.push_back(f.ids()[row]);
+    }
+    f.get<mass>()[i] = mP - 6 * mv;
+    f.get<smoothing_length>()[i] = as * hP;
+    f.get<reference_smoothing_length>()[i] = as * h0P;
+    families.push_back(std::move(fam));
+  }
+  total_ += candidates_.size();
+  ctx.report("splits", static_cast<double>(candidates_.size()));
+}
+
+void split_velocity::declare(engine::access& a) const {
+  a.read<depth>("fluid").read<density>("fluid").read<mass>("fluid").read<engine::particle_id>("fluid");
+  a.write<velocity_x>("fluid").write<velocity_y>("fluid").write<half_velocity_x>("fluid");
+  a.write<half_velocity_y>("fluid").read_resource(settings_resource).write_resource(split_families_resource);
+}
+
+void split_velocity::attach(engine::world& w) {
+  if (!w.has(split_families_resource)) w.emplace<std::vector<split_family>>(split_families_resource);
+}
+
+void split_velocity::run(engine::step_context& ctx) {
+  auto& families = ctx.write_resource<std::vector<split_family>>(split_families_resource);
+  if (families.empty()) return;
+  const auto& st = ctx.read_resource<solver_settings>(settings_resource);
+  auto d = ctx.read<depth>("fluid");
+  auto rho = ctx.read<density>("fluid");
+  auto m = ctx.read<mass>("fluid");
+  auto u = ctx.write<velocity_x>("fluid"), v = ctx.write<velocity_y>("fluid");
+  auto hu = ctx.write<half_velocity_x>("fluid"), hv = ctx.write<half_velocity_y>("fluid");
+  // Rows by id: the store was re-sorted since the split, so look every member up.
+  for (const auto& fam : families) {
+    std::vector<std::size_t> rows{ctx.row_of("fluid", fam.centre)};
+    for (auto id : fam.daughters) rows.push_back(ctx.row_of("fluid", id));
+    const double dc = d[rows[0]];
+    double vol = 0;
+    for (auto r : rows) vol += static_cast<double>(m[r]) / rho[r];
+    const double cv = (fam.mass / (st.water_density * dc)) / vol;
+    for (auto r : rows) {
+      const double s = cv * dc / d[r];
+      u[r] = static_cast<real>(s * fam.u);
+      v[r] = static_cast<real>(s * fam.v);
+      hu[r] = static_cast<real>(s * fam.hu);
+      hv[r] = static_cast<real>(s * fam.hv);
+    }
+  }
+  families.clear();
+}
+
+}  // namespace swsph::systems

@@ -1,0 +1,98 @@
+#pragma once
+/// \file particle_splitting.hpp
+/// Particle splitting of Vacondio, Rogers & Stansby (2012) as used by the seed (scheme.md §17), in two
+/// systems:
+///
+/// `particle_splitting` — structural (barrier), phase topology, timing group A(t). After the drift, a fluid
+/// particle splits if it lies strictly inside a refinement zone, d > d_min and its area m/(ρ_w d) exceeds
+/// the zone's ratio × the largest initial area. The parent becomes the centre daughter; six clones
+/// (`clone_row`, so every column — plug-in columns included — is inherited) are placed at
+/// x_P + ε h_P (cos θ_k, sin θ_k), θ_k = θ0 + kπ/3, θ0 = atan2(v, u) if |u| or |v| > 1e-3 m/s, else 0.
+/// Masses: vertex 0.136882287617319 m_P; centre m_P − 6·vertex (see the choice below); h ← α h_P,
+/// h0 ← α h0_P; depth, density, α, D, velocities copied; vertex daughters' reference mass = m_P.
+/// Reads/writes: every fluid column (structural); writes resource splitting/families.
+///
+/// `split_velocity` — phase depth, after depth_newton, timing group C(t). Once the daughters' depths are
+/// re-solved in the same step, velocities are rescaled per family K (seed eq. 14 area):
+///   u_k = c_v (d_c/d_k) u_P,  û_k likewise,  c_v = (m_P/(ρ_w d_c)) / Σ_{l∈K} m_l/ρ_l,
+/// which makes Σ m_k u_k = m_P u_P exactly (d_c: the centre daughter's new depth).
+/// Reads: fluid/depth, density, mass, particle_id; writes fluid/velocity_x, velocity_y, half_velocity_x,
+/// half_velocity_y and resource splitting/families (cleared).
+///
+/// Choices (scheme.md §17, §21.10): the published mass fractions sum to 1 − 5.08e-7; the remainder is given
+/// to the centre daughter so every split conserves mass to round-off. Every daughter's reference mass is
+/// set consistently (vertex m_P, centre keeps its own, as in the code — it only scales image masses).
+/// The density of the daughters is re-solved in the same step by depth_newton; with newton_every > 1 a split
+/// in a non-iteration step keeps the parent's predicted density for the daughters (as the code does).
+
+#include <string>
+#include <vector>
+
+#include "engine/particle_store.hpp"
+#include "engine/system.hpp"
+
+namespace swsph::systems {
+
+/// A refinement zone.
+struct refinement_zone {
+  double x_min, x_max, y_min, y_max;  ///< rectangle
+  double area_ratio;                  ///< split when area > area_ratio × largest initial area
+};
+
+/// Splitting parameters.
+struct splitting_settings {
+  double eta = 0.4;          ///< daughter distance ε (× h_P)
+  double alpha = 0.9;        ///< smoothing ratio α_s
+  double min_depth = 1e-4;   ///< no split at or below this depth [m]
+  double area_max0 = 0;      ///< largest initial particle area (set at initialisation)
+  std::vector<refinement_zone> zones;  ///< refinement zones
+};
+
+/// Vertex daughter mass fraction (Vacondio et al. 2012, cubic spline optimum).
+inline constexpr double split_vertex_fraction = 0.136882287617319;
+
+/// A split waiting for its velocity rescale.
+struct split_family {
+  engine::particle_id_t centre;                  ///< parent = centre daughter
+  std::vector<engine::particle_id_t> daughters;  ///< the six vertex daughters
+  double mass;                                   ///< parent mass m_P
+  double u, v, hu, hv;                           ///< parent velocity and half-step velocity
+};
+
+/// Resource name of the pending families.
+inline constexpr const char* split_families_resource = "splitting/families";
+
+/// The splitting system (structural).
+class particle_splitting final : public engine::system {
+ public:
+  /// Splits with `settings`.
+  explicit particle_splitting(splitting_settings settings) : settings_(std::move(settings)) {}
+  std::string name() const override { return "particle_splitting"; }
+  engine::phase phase() const override { return engine::phase::topology; }
+  engine::timing_group group() const override { return engine::timing_group::acceleration; }
+  void declare(engine::access& a) const override;
+  void attach(engine::world& w) override;
+  void run(engine::step_context& ctx) override;
+  /// Splits done so far.
+  std::uint64_t total_splits() const { return total_; }
+  /// The settings (area_max0 is set by the simulation at start-up).
+  splitting_settings& settings() { return settings_; }
+
+ private:
+  splitting_settings settings_;
+  std::uint64_t total_ = 0;
+  std::vector<std::uint32_t> candidates_;
+};
+
+/// The per-family velocity rescale after the density solve.
+class split_velocity final : public engine::system {
+ public:
+  std::string name() const override { return "split_velocity"; }
+  engine::phase phase() const override { return engine::phase::depth; }
+  engine::timing_group group() const override { return engine::timing_group::depth; }
+  void declare(engine::access& a) const override;
+  void attach(engine::world& w) override;
+  void run(engine::step_context& ctx) override;
+};
+
+}  // namespace swsph::systems
