@@ -376,7 +376,7 @@ case_config load_case(const std::string& path, const std::vector<std::string>& o
       if (!arr) t.fail("output_times", "an array of times in s");
       for (const auto& e : *arr) {
         auto d = e.value<double>();
-        if (!d || !(*d > 0) || *d > c.t_end) t.fail("output_times", "times in (0, end]");
+        if (!d || !(*d > 0)) t.fail("output_times", "times > 0 in s (times after the end are not reached)");
         c.output_times.push_back(*d);
       }
     }
