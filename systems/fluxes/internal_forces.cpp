@@ -49,19 +49,18 @@ struct fluid_view {
 template <class Kernel, class Stab, bool Muscl>
 void force_loop(engine::parallel& par, const fluid_view& f, const engine::neighbour_list& ff,
                 const engine::neighbour_list* fv, const virtual_view& vv, const solver_settings& st,
-                std::span<real> ax, std::span<real> ay, std::span<real> D) {
+                std::span<const real> wave, std::span<const real> pcoef, std::span<real> ax, std::span<real> ay,
+                std::span<real> D) {
   const Kernel kern;
   const Stab stab;
   const int dim = st.dim;
   const real kappa = Kernel::support;
-  const real dm = static_cast<real>(dim);
   const flux_constants k{st.gravity, st.water_density, st.epsilon * st.epsilon, st.viscosity_alpha};
   const real image_factor = 2 * st.h_over_dx;
   engine::parallel_for(par, f.x.size(), [&](std::size_t i) {
     const real hi = f.h[i], reach_i2 = kappa * kappa * hi * hi;
-    const real cap = st.h_cap_factor * (1 - real(1e-6));
-    const real pi_i = dm / (safe_alpha(f.al[i], f.rho[i], dm, hi >= cap * f.h0[i]) * f.rho[i]);
-    const real ci = std::sqrt(k.g * f.d[i]) + std::sqrt(f.u[i] * f.u[i] + f.v[i] * f.v[i]);
+    const real pi_i = pcoef[i];
+    const real ci = wave[i];
     real axi = 0, ayi = 0, Di = 0;
     for (auto j : ff.of(i)) {
       const real dx = f.x[i] - f.x[j], dy = f.y[i] - f.y[j];
@@ -91,8 +90,8 @@ void force_loop(engine::parallel& par, const fluid_view& f, const engine::neighb
       s.rho_i = f.rho[i];
       s.rho_j = f.rho[j];
       s.p_i = pi_i;
-      s.p_j = dm / (safe_alpha(f.al[j], f.rho[j], dm, hj >= cap * f.h0[j]) * f.rho[j]);
-      s.c_bar = std::max(ci, std::sqrt(k.g * f.d[j]) + std::sqrt(f.u[j] * f.u[j] + f.v[j] * f.v[j]));
+      s.p_j = pcoef[j];
+      s.c_bar = std::max(ci, wave[j]);
       s.h_bar = real(0.5) * (hi + hj);
       const auto c = stab(s, k);
       const real coef = f.m[j] * (c.ci * dwi + c.cj * dwj);
@@ -158,14 +157,23 @@ void internal_forces::run(engine::step_context& ctx) {
   auto ax = ctx.write<internal_accel_x>("fluid");
   auto ay = ctx.write<internal_accel_y>("fluid");
   auto D = ctx.write<continuity_rate>("fluid");
+  // Per-particle factors, once per step instead of once per pair: c + |u| and 1/(Ω ρ²) = d_m/(α ρ).
+  const std::size_t n = f.x.size();
+  wave_.resize(n);
+  pcoef_.resize(n);
+  const real dm = static_cast<real>(st.dim), cap = st.h_cap_factor * (1 - real(1e-6));
+  engine::parallel_for(ctx.par(), n, [&](std::size_t i) {
+    wave_[i] = std::sqrt(st.gravity * f.d[i]) + std::sqrt(f.u[i] * f.u[i] + f.v[i] * f.v[i]);
+    pcoef_[i] = dm / (safe_alpha(f.al[i], f.rho[i], dm, f.h[i] >= cap * f.h0[i]) * f.rho[i]);
+  });
   with_kernel(st.kernel, [&](auto kern) {
     using K = decltype(kern);
     auto go = [&](auto stab) {
       using S = decltype(stab);
       if (st.muscl)
-        force_loop<K, S, true>(ctx.par(), f, ff, fv, vv, st, ax, ay, D);
+        force_loop<K, S, true>(ctx.par(), f, ff, fv, vv, st, wave_, pcoef_, ax, ay, D);
       else
-        force_loop<K, S, false>(ctx.par(), f, ff, fv, vv, st, ax, ay, D);
+        force_loop<K, S, false>(ctx.par(), f, ff, fv, vv, st, wave_, pcoef_, ax, ay, D);
     };
     switch (st.stabiliser) {
       case stabiliser_kind::artificial_viscosity: go(artificial_viscosity{}); break;

@@ -21,6 +21,9 @@
 /// not reconstructed (their state is the particle's own). Ω = 1 for a particle whose h is at the cap of the
 /// depth solver or whose α is not positive (the grad-h factor assumes h = h(ρ)).
 
+#include <vector>
+
+#include "engine/real.hpp"
 #include "engine/system.hpp"
 
 namespace swsph::systems {
@@ -38,6 +41,7 @@ class internal_forces final : public engine::system {
 
  private:
   bool walls_;
+  std::vector<real> wave_, pcoef_;  // per-particle c + |u| and 1/(Ω ρ²), rebuilt each step
 };
 
 }  // namespace swsph::systems

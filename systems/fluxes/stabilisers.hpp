@@ -98,15 +98,19 @@ struct artificial_viscosity {
 inline real minmod(real r) { return std::max(real(0), std::min(real(1), r)); }
 
 /// MUSCL reconstruction of one scalar on a pair (scheme.md §10): with Δ = φ_i − φ_j,
-/// φ^L = φ_j + ½ψ(r^L)Δ, φ^R = φ_i − ½ψ(r^R)Δ, r^L = (∇φ_j·x_ij)/Δ, r^R = (∇φ_i·x_ij)/Δ. A jump below
-/// `tiny` (relative to the values, scheme.md §21.3) counts as smooth (ψ = 1).
+/// φ^L = φ_j + ½ψ(r^L)Δ, φ^R = φ_i − ½ψ(r^R)Δ, r^L = (∇φ_j·x_ij)/Δ, r^R = (∇φ_i·x_ij)/Δ, ψ the minmod limiter.
+/// ψ(p/Δ)·Δ equals minmod(p, Δ) (0 for opposite signs, else the smaller in magnitude), so no division is
+/// needed; a jump below `tiny` (relative to the values, scheme.md §21.3) counts as smooth (ψ = 1).
 inline void muscl(real phi_i, real phi_j, real proj_i, real proj_j, real& left, real& right) {
   const real jump = phi_i - phi_j;
   const real tiny = real(1e-10) * (std::abs(phi_i) + std::abs(phi_j)) + real(1e-30);
-  const real psi_l = std::abs(jump) <= tiny ? real(1) : minmod(proj_j / jump);
-  const real psi_r = std::abs(jump) <= tiny ? real(1) : minmod(proj_i / jump);
-  left = phi_j + real(0.5) * psi_l * jump;
-  right = phi_i - real(0.5) * psi_r * jump;
+  auto limited = [&](real p) {
+    if (std::abs(jump) <= tiny) return jump;
+    if (p * jump <= 0) return real(0);
+    return std::abs(p) < std::abs(jump) ? p : jump;
+  };
+  left = phi_j + real(0.5) * limited(proj_j);
+  right = phi_i - real(0.5) * limited(proj_i);
 }
 
 }  // namespace swsph::systems

@@ -505,7 +505,8 @@ case_config load_case(const std::string& path, const std::vector<std::string>& o
       b.file = (fs::path(path).parent_path() / *f).string();
       if (!fs::exists(b.file, ec)) t.fail("file", "an existing file, but '" + b.file + "' does not exist");
     } else {
-      b.spacing = t.positive("spacing");
+      b.spacing = b.profile == "flat" ? t.positive("spacing", c.fluid.empty() ? 1.0 : c.fluid.front().spacing)
+                                      : t.positive("spacing");
       const double margin = 2 * b.spacing;
       auto x = t.range("x");
       std::tie(b.x_min, b.x_max) = x ? *x : std::pair{c.x_min - margin, c.x_max + margin};
@@ -514,7 +515,10 @@ case_config load_case(const std::string& path, const std::vector<std::string>& o
         std::tie(b.y_min, b.y_max) = y ? *y : std::pair{c.y_min - margin, c.y_max + margin};
       }
     }
-    if (b.profile == "flat") b.elevation = t.number("elevation", "an elevation in m").value_or(0.0);
+    if (b.profile == "flat") {
+      b.elevation = t.number("elevation", "an elevation in m").value_or(0.0);
+      b.particles = read_bool(t, *tab, "particles", false);
+    }
     if (b.profile == "cosine_hump") {
       b.centre_x = t.required_number("centre", "the hump centre x in m");
       b.width = t.positive("width");

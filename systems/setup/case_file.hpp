@@ -16,7 +16,9 @@
 ///                friction_min_depth (m, 1e-3), sort_every (20), sort_displacement (0.5), search_skin (1.1),
 ///                h_cap_factor (4: h <= h_cap_factor·h0)
 ///   [bed]        profile = flat | cosine_hump | paraboloid | file; spacing (m); h_over_dx (c_b, 1.2);
-///                manning (0); x, y = extent (default: the domain plus two spacings);
+///                manning (0); x, y = extent (default: the domain plus two spacings); particles (flat only,
+///                default false: a flat bed is applied exactly without bed particles; true generates them as
+///                the seed does, same results up to round-off, slower);
 ///                flat: elevation; cosine_hump: centre, width, height (b = height/2·(1 + cos(2π(x−centre)/width))
 ///                for |x − centre| < width/2, in x); paraboloid: centre = [x, y], radius (a), height (z0)
 ///                (b = z0 r²/a²); file: file = "bed.csv" (columns x, y, elevation, manning; relative to the case)
@@ -71,6 +73,7 @@ struct bed_config {
   double centre_x = 0, centre_y = 0;       ///< hump (x) / paraboloid centre
   double width = 0, height = 0, radius = 0;  ///< hump width/height; paraboloid radius a and height z0
   std::string file;                        ///< file profile: path resolved against the case folder
+  bool particles = false;                  ///< flat: generate bed particles anyway (as the seed does)
 };
 
 /// The analytical or measured reference a case is compared with.

@@ -60,7 +60,7 @@ void register_solver_systems(engine::system_registry& r) {
   r.add({"internal_forces", "momentum and continuity with AV / LF / two-shocks Riemann + MUSCL (eq. 7-8)",
          "builtin", [](const engine::parameters& p) { return std::make_unique<internal_forces>(flag(p, "walls")); }});
   r.add({"bed_sources", "slope, curvature and Manning friction (seed eq. 4)", "builtin",
-         [](const engine::parameters& p) { return std::make_unique<bed_sources>(flag(p, "bed")); }});
+         [](const engine::parameters& p) { return std::make_unique<bed_sources>(flag(p, "bed_data")); }});
   r.add({"cfl_timestep", "CFL time step with wall limit, landing on output times (seed eq. 10)", "builtin",
          [](const engine::parameters& p) { return std::make_unique<cfl_timestep>(flag(p, "walls")); }});
   r.add({"leapfrog", "variable-step leap-frog kick and drift (seed eq. 9)", "builtin",
@@ -128,6 +128,7 @@ engine::pipeline simulation::make_pipeline(bool initialisation) {
   engine::parameters p;
   p.set("walls", static_cast<std::int64_t>(has_walls()));
   p.set("bed", static_cast<std::int64_t>(has_bed()));
+  p.set("bed_data", static_cast<std::int64_t>(has_bed_data()));
   p.set("support", static_cast<double>(st.support));
   p.set("skin", static_cast<double>(st.search_skin));
   p.set("every_steps", static_cast<std::int64_t>(case_.sort_every));
@@ -222,6 +223,13 @@ void simulation::initialise() {
     auto V = bed.get<area>();
     const real vmin = *std::min_element(V.begin(), V.end());
     st.bed_dt_length = st.h_over_dx * (st.dim == 2 ? std::sqrt(vmin) : vmin);
+  }
+  if (has_bed_data() && !has_bed()) {
+    // Flat bed without particles: the exact constant elevation and Manning coefficient.
+    auto b = fluid.get<bed_elevation>();
+    auto n = fluid.get<manning>();
+    std::fill(b.begin(), b.end(), static_cast<real>(case_.bed->elevation));
+    std::fill(n.begin(), n.end(), static_cast<real>(case_.bed->manning));
   }
   // Depth from surface or given depth; dry particles removed; masses (scheme.md §5.3).
   {

@@ -58,8 +58,11 @@ class simulation {
   std::size_t fluid_count() { return world_.set("fluid").size(); }
   /// Whether the case has walls / bed particles.
   bool has_walls() const { return !case_.walls.empty(); }
-  /// Whether the case has bed particles.
-  bool has_bed() const { return case_.bed.has_value(); }
+  /// Whether the case has bed particles (a flat bed needs none: b and n are set directly, which is what the
+  /// Shepard interpolation of a constant gives exactly, with zero gradient and curvature).
+  bool has_bed() const { return case_.bed.has_value() && (case_.bed->profile != "flat" || case_.bed->particles); }
+  /// Whether there is bed data at all (slope and friction terms are needed).
+  bool has_bed_data() const { return case_.bed.has_value(); }
 
  private:
   void build_pipelines();
