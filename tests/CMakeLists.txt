@@ -22,3 +22,4 @@ swsph_add_test(test_lake_at_rest_balance systems/test_lake_at_rest_balance.cpp T
 swsph_add_test(test_leapfrog_timestep systems/test_leapfrog_timestep.cpp THREADS 1 2)
 swsph_add_test(test_vtu_writer systems/test_vtu_writer.cpp)
 swsph_add_test(test_raster_output systems/test_raster_output.cpp THREADS 1 2)
+swsph_add_test(test_particle_splitting systems/test_particle_splitting.cpp THREADS 1 2)
