@@ -12,6 +12,7 @@ add_library(swsph_systems STATIC
   kernels/kernels.cpp
   neighbour_search/neighbour_search.cpp
   output/atomic_file.cpp
+  output/field_output.cpp
   output/raster_output.cpp
   output/vtu_writer.cpp
   setup/case_file.cpp

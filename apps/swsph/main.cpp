@@ -28,6 +28,7 @@
 #include "systems/setup/initial_particles.hpp"
 #include "systems/solver/simulation.hpp"
 #include "systems/validation/case_metrics.hpp"
+#include "systems/output/field_output.hpp"
 
 namespace {
 
@@ -102,6 +103,8 @@ int cmd_run(const std::string& case_path, std::string out_dir, const common_opti
   }
   systems::case_metrics metrics(cfg, out_dir);
   metrics.observe(sim, 0.0, false);
+  systems::field_output fields(cfg, out_dir, sim);
+  fields.write(sim, 0.0, false);
   const auto stops = systems::output_stops(cfg);
   const auto t0 = std::chrono::steady_clock::now();
   std::uint64_t particle_steps = 0;
@@ -113,6 +116,7 @@ int cmd_run(const std::string& case_path, std::string out_dir, const common_opti
       sim.advance_to(stops[k]);
       particle_steps += (sim.world().clock().step - steps_before) * n;
       metrics.observe(sim, stops[k], k + 1 == stops.size());
+      fields.write(sim, stops[k], k + 1 == stops.size());
       if (particles_csv) {
         char name[64];
         std::snprintf(name, sizeof name, "/particles_%04zu.csv", k + 1);
@@ -129,6 +133,7 @@ int cmd_run(const std::string& case_path, std::string out_dir, const common_opti
     exit_code = 3;
   }
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  if (exit_code != 0) fields.write(sim, sim.world().clock().time, true);  // the state that failed, for diagnosis
   metrics.write_json();
   {
     std::ofstream js(out_dir + "/run_summary.json");

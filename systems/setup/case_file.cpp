@@ -560,6 +560,36 @@ case_config load_case(const std::string& path, const std::vector<std::string>& o
     }
     t.finish();
   }
+  if (auto* tab = section("output", false)) {
+    table_reader t(path, "output", *tab);
+    auto& o = c.output;
+    o.vtu = read_bool(t, *tab, "vtu", true);
+    o.walls = read_bool(t, *tab, "walls", false);
+    t.mark("vtu_times");
+    if (auto* node = tab->get("vtu_times")) {
+      auto* arr = node->as_array();
+      if (!arr) t.fail("vtu_times", "an array of times in s");
+      for (const auto& e : *arr) {
+        auto d = e.value<double>();
+        if (!d || !(*d >= 0)) t.fail("vtu_times", "times >= 0 in s");
+        o.vtu_times.push_back(*d);
+      }
+    }
+    t.mark("columns");
+    if (auto* node = tab->get("columns")) {
+      auto* arr = node->as_array();
+      if (!arr) t.fail("columns", "an array of column names");
+      o.columns.clear();
+      for (const auto& e : *arr) {
+        auto sname = e.value<std::string>();
+        if (!sname) t.fail("columns", "an array of column names (strings)");
+        o.columns.push_back(*sname);
+      }
+    }
+    o.raster_cell = read_nonneg(t, "raster_cell", 0.0);
+    if (o.raster_cell > 0 && !two_d) t.fail("raster_cell", "0 in a 1-D case (rasters are 2-D)");
+    t.finish();
+  }
   if (auto* tab = section("splitting", false)) {
     table_reader t(path, "splitting", *tab);
     auto& sp = c.splitting;

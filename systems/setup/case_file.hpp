@@ -31,6 +31,9 @@
 ///                area_ratio (default the table's)
 ///   [[gauge]]    name, x, y (2-D), measured (column in the reference file, default "<name>_m"): depth /
 ///                surface / velocity series written to gauges.csv at every output
+///   [output]     vtu (true), vtu_times (default every output), columns (fluid columns to write; [] = all),
+///                walls (false: also write the virtual particles once), raster_cell (m, 2-D; 0 = none:
+///                depth/speed at each VTU time and max depth/speed over all outputs as ESRI .asc)
 ///   [reference]  type = none | ritter | stoker | lake_at_rest | thacker | gauges; gauges: file (CSV with
 ///                time_s and <name>_m columns, relative to the case), arrival_depth (0.005 m);
 ///                ritter/stoker: dam (x0), depth_left,
@@ -106,6 +109,16 @@ struct gauge_config {
   std::string measured;  ///< column of the measured series compared with it (default <name>_m)
 };
 
+/// Field output (ParaView files and rasters).
+struct output_config {
+  bool vtu = true;                  ///< write fluid_NNNN.vtu + fluid.pvd
+  std::vector<double> vtu_times;    ///< when (empty: every output stop)
+  std::vector<std::string> columns = {"particle_id", "depth", "velocity_x", "velocity_y", "bed_elevation",
+                                      "smoothing_length", "mass", "density"};  ///< fluid columns written
+  bool walls = false;               ///< also write virtual.vtu (once)
+  double raster_cell = 0;           ///< 2-D: ESRI ASCII rasters with this cell (0: none)
+};
+
 /// A parsed, validated case.
 struct case_config {
   std::string path;         ///< file it came from
@@ -140,6 +153,7 @@ struct case_config {
   reference_config reference;           ///< reference for metrics
   splitting_config splitting;           ///< particle splitting
   std::vector<gauge_config> gauges;     ///< point gauges
+  output_config output;                 ///< field output
 };
 
 /// Reads and validates `path` with `overrides` ("table.key=value"); throws engine::input_error.
