@@ -1,2 +1,2 @@
-add_executable(swsph main.cpp search_benchmark.cpp)
+add_executable(swsph main.cpp case_benchmark.cpp search_benchmark.cpp)
 target_link_libraries(swsph PRIVATE swsph_systems CLI11::CLI11 spdlog::spdlog)

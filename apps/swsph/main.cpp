@@ -16,6 +16,7 @@
 #include <fstream>
 #include <thread>
 
+#include "apps/swsph/case_benchmark.hpp"
 #include "apps/swsph/search_benchmark.hpp"
 #include "components/neighbours.hpp"
 #include "components/particle.hpp"
@@ -203,6 +204,17 @@ int main(int argc, char** argv) {
   std::string info_case;
   info->add_option("--case", info_case, "describe the pipeline of this case");
 
+  auto* cbench = app.add_subcommand("bench", "whole-step throughput of a case: particle-steps/s and R/C/A table");
+  apps::case_benchmark_options cb;
+  std::string cb_threads = "1,2", cb_backends = "openmp,tbb";
+  cbench->add_option("case", cb.case_path, "path to case.toml")->required();
+  cbench->add_option("--steps", cb.steps, "measured steps")->capture_default_str();
+  cbench->add_option("--warmup", cb.warmup, "steps before measuring")->capture_default_str();
+  cbench->add_option("--threads", cb_threads, "thread counts")->capture_default_str();
+  cbench->add_option("--backend", cb_backends, "backends")->capture_default_str();
+  cbench->add_option("--set", cb.overrides, "override a case key (repeatable)");
+  cbench->add_option("--out", cb.out_dir, "write bench.json here");
+
   auto* bench = app.add_subcommand("bench-search", "neighbour-search throughput");
   std::string sizes = "1e4,1e5,1e6", bench_threads = "1,2", bench_backends = "openmp,tbb", bench_out;
   double seconds = 1.0;
@@ -226,6 +238,23 @@ int main(int argc, char** argv) {
       throw engine::input_error("--threads must be at least 1, got " + std::to_string(o.threads));
     if (*run) return cmd_run(case_path, out_dir, o, sets, trace, quiet, particles_csv);
     if (*info) return cmd_info(info_case);
+    if (*cbench) {
+      cb.threads.clear();
+      for (const auto& s : split_list(cb_threads)) {
+        int v = 0;
+        try {
+          v = std::stoi(s);
+        } catch (...) {
+          throw engine::input_error("--threads: '" + s + "' is not an integer");
+        }
+        if (v < 1) throw engine::input_error("--threads must be at least 1, got " + s);
+        cb.threads.push_back(v);
+      }
+      cb.backends.clear();
+      for (const auto& s : split_list(cb_backends)) cb.backends.push_back(engine::backend_from_name(s));
+      if (cb.steps < 1) throw engine::input_error("--steps must be at least 1");
+      return apps::run_case_benchmark(cb);
+    }
     if (*bench) {
       std::vector<std::size_t> sz;
       for (const auto& s : split_list(sizes)) {

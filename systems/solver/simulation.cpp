@@ -8,6 +8,7 @@
 #include <cstdio>
 
 #include "components/neighbours.hpp"
+#include "engine/neighbour_list.hpp"
 #include "components/particle.hpp"
 #include "components/shallow_water.hpp"
 #include "engine/error.hpp"
@@ -289,6 +290,18 @@ void simulation::advance_to(double t) {
   const double tol = 1e-9 * std::max(1.0, std::abs(t));
   while (clock.time < t - tol) step(t);
   clock.time = std::max(clock.time, t);  // remove round-off so output times read exactly
+}
+
+std::size_t simulation::memory_bytes() {
+  std::size_t b = 0;
+  for (const auto& name : world_.set_names()) b += world_.set(name).bytes();
+  for (auto nl : {components::neighbours::fluid_fluid, components::neighbours::fluid_virtual,
+                  components::neighbours::fluid_bed, components::neighbours::fluid_open_boundary})
+    if (world_.has(nl)) {
+      const auto& l = world_.get<engine::neighbour_list>(nl);
+      b += (l.offset.capacity() + l.index.capacity()) * sizeof(std::uint32_t);
+    }
+  return b;
 }
 
 double simulation::total_mass() {

@@ -54,6 +54,8 @@ class simulation {
   engine::scheduler& scheduler() { return *scheduler_; }
   /// Total fluid mass (deterministic sum).
   double total_mass();
+  /// Bytes held by every particle store and neighbour list (capacity), for memory reports.
+  std::size_t memory_bytes();
   /// Fluid particles now.
   std::size_t fluid_count() { return world_.set("fluid").size(); }
   /// Whether the case has walls / bed particles.

@@ -28,3 +28,4 @@ swsph_cli_fails(missing_bed_file "key 'bed.file': expected an existing file" run
 swsph_cli_fails(fluid_outside "fluid\\[0\\] lies \\(partly\\) outside the \\[domain\\]" run ${CMAKE_CURRENT_SOURCE_DIR}/fluid_outside.toml)
 swsph_cli_fails(unknown_stabiliser "key 'numerics.stabiliser': expected riemann, lax_friedrichs or artificial_viscosity" run ${SWSPH_CASES}/dam_break_1d_dry/case.toml --set numerics.stabiliser=roe)
 swsph_cli_fails(bad_override "--set 'numerics': expected table.key=value" run ${SWSPH_CASES}/dam_break_1d_dry/case.toml --set numerics)
+swsph_cli_test(bench "particle-steps/s.*speed-up" bench ${SWSPH_CASES}/dam_break_1d_wet/case.toml --steps 5 --warmup 2 --threads 1,2 --backend openmp,tbb)

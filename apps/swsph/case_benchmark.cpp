@@ -1,0 +1,132 @@
+/// \file case_benchmark.cpp
+/// Throughput benchmark of whole solver steps on a case.
+
+#include "apps/swsph/case_benchmark.hpp"
+
+#include <spdlog/spdlog.h>
+#include <sys/resource.h>
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+
+#include "engine/error.hpp"
+#include "engine/real.hpp"
+#include "systems/solver/simulation.hpp"
+
+namespace swsph::apps {
+
+namespace {
+struct result {
+  std::string backend;
+  int threads;
+  std::size_t particles;
+  int steps;
+  double wall;
+  double pss;
+  double newton_per_step;
+  double bytes_per_particle;
+  std::map<std::string, double> groups;  // R, C, A, other seconds
+  std::vector<engine::system_timing> systems;
+  double step_total;
+};
+
+std::string json_escape(const std::string& s) {
+  std::string o;
+  for (char c : s) o += (c == '"' || c == '\\') ? std::string("\\") + c : std::string(1, c);
+  return o;
+}
+}  // namespace
+
+int run_case_benchmark(const case_benchmark_options& o) {
+  const auto cfg = systems::load_case(o.case_path, o.overrides);
+  engine::system_registry reg;
+  systems::register_solver_systems(reg);
+  std::vector<result> results;
+  for (auto b : o.backends)
+    for (int t : o.threads) {
+      if (b == engine::backend_kind::serial && t != 1) continue;
+      systems::simulation sim(cfg, b, t, reg);
+      sim.initialise();
+      const double far = 1e30;
+      for (int k = 0; k < o.warmup; ++k) sim.step(far);
+      sim.profiler().reset();
+      const std::size_t n0 = sim.fluid_count();
+      const auto t0 = std::chrono::steady_clock::now();
+      std::uint64_t particle_steps = 0;
+      for (int k = 0; k < o.steps; ++k) {
+        particle_steps += sim.fluid_count();
+        sim.step(far);
+      }
+      const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      result r;
+      r.backend = std::string(engine::backend_name(b));
+      r.threads = t;
+      r.particles = n0;
+      r.steps = o.steps;
+      r.wall = wall;
+      r.pss = static_cast<double>(particle_steps) / wall;
+      const auto& c = sim.profiler().counters();
+      auto it = c.find("newton_iterations");
+      r.newton_per_step = it == c.end() ? 0.0 : it->second.total / o.steps;
+      r.bytes_per_particle = static_cast<double>(sim.memory_bytes()) / static_cast<double>(sim.fluid_count());
+      for (auto g : {engine::timing_group::search, engine::timing_group::depth, engine::timing_group::acceleration,
+                     engine::timing_group::other})
+        r.groups[std::string(engine::timing_group_name(g))] = sim.profiler().group_total_s(g);
+      r.systems = sim.profiler().systems();
+      r.step_total = sim.profiler().step_total_s();
+      std::printf("\n== %s, %s x %d: %zu particles, %d steps in %.3f s: %.4g particle-steps/s, %.1f Newton "
+                  "iterations/step (%.2f per particle), %.0f bytes/particle\n",
+                  cfg.name.c_str(), r.backend.c_str(), t, n0, o.steps, wall, r.pss, r.newton_per_step,
+                  r.newton_per_step / static_cast<double>(n0), r.bytes_per_particle);
+      std::printf("%s", sim.profiler().table().c_str());
+      results.push_back(std::move(r));
+    }
+  // Speed-up and efficiency relative to 1 thread of the same backend.
+  std::printf("\n| backend | threads | particles | particle-steps/s | R(t) [s] | C(t) [s] | A(t) [s] | other [s] | "
+              "speed-up | efficiency |\n|---|---|---|---|---|---|---|---|---|---|\n");
+  std::ostringstream js;
+  js << "{\"case\":\"" << json_escape(cfg.name) << "\",\"real\":\"" << real_name << "\",\"steps\":" << o.steps
+     << ",\"warmup\":" << o.warmup << ",\"runs\":[";
+  for (std::size_t k = 0; k < results.size(); ++k) {
+    const auto& r = results[k];
+    double base = 0;
+    for (const auto& q : results)
+      if (q.backend == r.backend && q.threads == 1) base = q.pss;
+    const double sp = base > 0 ? r.pss / base : 0.0, eff = sp / r.threads;
+    std::printf("| %s | %d | %zu | %.4g | %.3f | %.3f | %.3f | %.3f | %.2f | %.0f %% |\n", r.backend.c_str(),
+                r.threads, r.particles, r.pss, r.groups.at("R"), r.groups.at("C"), r.groups.at("A"),
+                r.groups.at("other"), sp, 100 * eff);
+    js << (k ? "," : "") << "{\"backend\":\"" << r.backend << "\",\"threads\":" << r.threads
+       << ",\"particles\":" << r.particles << ",\"steps\":" << r.steps << ",\"wall_seconds\":" << r.wall
+       << ",\"particle_steps_per_second\":" << r.pss << ",\"newton_iterations_per_step\":" << r.newton_per_step
+       << ",\"bytes_per_particle\":" << r.bytes_per_particle << ",\"speed_up\":" << sp
+       << ",\"parallel_efficiency\":" << eff << ",\"R_seconds\":" << r.groups.at("R")
+       << ",\"C_seconds\":" << r.groups.at("C") << ",\"A_seconds\":" << r.groups.at("A")
+       << ",\"other_seconds\":" << r.groups.at("other") << ",\"step_seconds\":" << r.step_total << ",\"systems\":[";
+    for (std::size_t s = 0; s < r.systems.size(); ++s) {
+      const auto& t = r.systems[s];
+      js << (s ? "," : "") << "{\"name\":\"" << t.name << "\",\"group\":\"" << engine::timing_group_name(t.group)
+         << "\",\"calls\":" << t.calls << ",\"total_seconds\":" << t.total_s << ",\"min_seconds\":" << t.min_s
+         << ",\"max_seconds\":" << t.max_s << "}";
+    }
+    js << "]}";
+  }
+  struct rusage ru {};
+  getrusage(RUSAGE_SELF, &ru);
+  js << "],\"peak_rss_bytes\":" << static_cast<long long>(ru.ru_maxrss) * 1024 << "}\n";
+  if (!o.out_dir.empty()) {
+    std::error_code ec;
+    std::filesystem::create_directories(o.out_dir, ec);
+    std::ofstream f(o.out_dir + "/bench.json");
+    if (!f) throw engine::input_error("cannot write '" + o.out_dir + "/bench.json'");
+    f << js.str();
+    spdlog::info("wrote {}/bench.json", o.out_dir);
+  }
+  return 0;
+}
+
+}  // namespace swsph::apps
