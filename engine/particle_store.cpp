@@ -101,4 +101,70 @@ std::size_t particle_store::index_of(particle_id_t id) const {
   return row_of_id_[id];
 }
 
+namespace {
+template <class T>
+void put(std::ostream& os, const T& v) {
+  os.write(reinterpret_cast<const char*>(&v), sizeof(T));
+}
+template <class T>
+T get_value(std::istream& is) {
+  T v{};
+  is.read(reinterpret_cast<char*>(&v), sizeof(T));
+  return v;
+}
+void put_string(std::ostream& os, const std::string& s) {
+  put<std::uint64_t>(os, s.size());
+  os.write(s.data(), static_cast<std::streamsize>(s.size()));
+}
+std::string get_string(std::istream& is) {
+  const auto n = get_value<std::uint64_t>(is);
+  if (n > (1u << 20)) throw lookup_error("checkpoint: corrupt string length");
+  std::string s(n, '\0');
+  is.read(s.data(), static_cast<std::streamsize>(n));
+  return s;
+}
+}  // namespace
+
+void particle_store::save(std::ostream& os) const {
+  put_string(os, name_);
+  put<std::uint64_t>(os, size_);
+  put<std::uint64_t>(os, epoch_);
+  put<std::uint64_t>(os, next_id_);
+  put<std::uint64_t>(os, columns_.size());
+  for (const auto& c : columns_) {
+    put_string(os, c->name());
+    put<std::uint64_t>(os, c->element_size());
+    c->write(os);
+  }
+}
+
+void particle_store::load(std::istream& is) {
+  const auto name = get_string(is);
+  if (name != name_) throw lookup_error("checkpoint: expected set '" + name_ + "', found '" + name + "'");
+  const auto n = get_value<std::uint64_t>(is);
+  const auto epoch = get_value<std::uint64_t>(is);
+  const auto next = get_value<std::uint64_t>(is);
+  const auto ncols = get_value<std::uint64_t>(is);
+  if (!is) throw lookup_error("checkpoint: truncated header of set '" + name_ + "'");
+  for (std::uint64_t k = 0; k < ncols; ++k) {
+    const auto cname = get_string(is);
+    const auto esize = get_value<std::uint64_t>(is);
+    auto* c = find(cname);
+    if (!c)
+      throw lookup_error("checkpoint: set '" + name_ + "' has no column '" + cname +
+                         "' (a plug-in or build that wrote it is missing)");
+    if (c->element_size() != esize)
+      throw lookup_error("checkpoint: column '" + name_ + "/" + cname + "' has another element size (a float/double build mismatch?)");
+    c->read(is, n);
+    if (!is) throw lookup_error("checkpoint: truncated column '" + name_ + "/" + cname + "'");
+  }
+  for (auto& c : columns_)
+    if (c->size() != n) throw lookup_error("checkpoint: column '" + name_ + "/" + c->name() + "' missing from the file");
+  size_ = n;
+  next_id_ = next;
+  row_of_id_.assign(next_id_, std::numeric_limits<std::uint32_t>::max());
+  rebuild_reverse_map();
+  epoch_ = epoch;
+}
+
 }  // namespace swsph::engine

@@ -5,7 +5,9 @@
 /// (component tags) and runtime-named (plug-ins) alike, so no column can fall out of step with the ids.
 
 #include <cstdint>
+#include <istream>
 #include <memory>
+#include <ostream>
 #include <span>
 #include <string>
 #include <string_view>
@@ -37,6 +39,12 @@ class column_base {
   virtual void compact(std::span<const std::uint8_t> keep) = 0;
   /// Bytes held (capacity), for memory reports.
   virtual std::size_t bytes() const = 0;
+  /// Size of one element in bytes (checkpoint format check).
+  virtual std::size_t element_size() const = 0;
+  /// Writes the raw values (checkpoints; the element types are trivially copyable).
+  virtual void write(std::ostream& os) const = 0;
+  /// Replaces the values by `n` raw values read from `is`.
+  virtual void read(std::istream& is, std::size_t n) = 0;
 };
 
 /// Typed column with a scratch buffer reused by permute (no allocation once warm).
@@ -47,7 +55,7 @@ class column final : public column_base {
   const std::string& name() const override { return name_; }
   std::type_index type() const override { return typeid(T); }
   std::size_t size() const override { return values_.size(); }
-  void grow(std::size_t n) override { values_.resize(values_.size() + n); }
+  void grow(std::size_t n) override { values_.resize(values_.size() + n, zero_value()); }
   void append_copy(std::size_t src) override {
     T v = values_.at(src);
     values_.push_back(v);
@@ -64,10 +72,27 @@ class column final : public column_base {
     values_.resize(w);
   }
   std::size_t bytes() const override { return (values_.capacity() + scratch_.capacity()) * sizeof(T); }
+  std::size_t element_size() const override { return sizeof(T); }
+  void write(std::ostream& os) const override {
+    os.write(reinterpret_cast<const char*>(values_.data()), static_cast<std::streamsize>(values_.size() * sizeof(T)));
+  }
+  void read(std::istream& is, std::size_t n) override {
+    values_.resize(n);
+    is.read(reinterpret_cast<char*>(values_.data()), static_cast<std::streamsize>(n * sizeof(T)));
+  }
   /// The values.
   std::vector<T>& values() { return values_; }
 
  private:
+  /// A zero of T: value-initialised, or T::Zero() for Eigen matrices (whose default constructor leaves the
+  /// entries uninitialised — new rows must never hold garbage).
+  static T zero_value() {
+    if constexpr (requires { T::Zero(); }) {
+      return T::Zero();
+    } else {
+      return T{};
+    }
+  }
   std::string name_;
   std::vector<T> values_;
   std::vector<T> scratch_;
@@ -157,6 +182,13 @@ class particle_store {
   bool contains(particle_id_t id) const;
   /// One past the largest id ever issued.
   particle_id_t next_id() const { return next_id_; }
+
+  /// Writes the whole set (size, ids, epoch, every column by name) for a checkpoint.
+  void save(std::ostream& os) const;
+  /// Restores a set written by save() into this store, whose columns must already be registered with the
+  /// same names and element sizes (throws lookup_error naming the set and column otherwise). The epoch is
+  /// restored too, so systems that cache by epoch see the same history.
+  void load(std::istream& is);
 
  private:
   column_base* find(std::string_view name);

@@ -3,6 +3,8 @@
 /// A system: one stage of the step. It declares its accesses once, states its phase and timing group, and
 /// runs on the step context (never calling OpenMP/TBB directly).
 
+#include <istream>
+#include <ostream>
 #include <string>
 
 #include "engine/access.hpp"
@@ -29,6 +31,10 @@ class system {
   virtual void attach(world& w) { (void)w; }
   /// Does the work of one step.
   virtual void run(step_context& ctx) = 0;
+  /// Writes state kept between steps outside the stores (checkpoints); most systems keep none.
+  virtual void save_state(std::ostream& os) const { (void)os; }
+  /// Restores what save_state wrote.
+  virtual void load_state(std::istream& is) { (void)is; }
 };
 
 }  // namespace swsph::engine

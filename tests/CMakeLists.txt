@@ -23,3 +23,5 @@ swsph_add_test(test_leapfrog_timestep systems/test_leapfrog_timestep.cpp THREADS
 swsph_add_test(test_vtu_writer systems/test_vtu_writer.cpp)
 swsph_add_test(test_raster_output systems/test_raster_output.cpp THREADS 1 2)
 swsph_add_test(test_particle_splitting systems/test_particle_splitting.cpp THREADS 1 2)
+swsph_add_test(test_checkpoint systems/test_checkpoint.cpp THREADS 1 2)
+target_compile_definitions(test_checkpoint PRIVATE SWSPH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -10,7 +10,9 @@
 #include <spdlog/spdlog.h>
 #include <tbb/version.h>
 
+#include <algorithm>
 #include <chrono>
+#include <csignal>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -74,12 +76,32 @@ void write_particles_csv(systems::simulation& sim, const std::string& path) {
         << "," << h[i] << "," << m[i] << "\n";
 }
 
-int cmd_run(const std::string& case_path, std::string out_dir, const common_options& o,
-            const std::vector<std::string>& sets, const std::string& trace, bool quiet, bool particles_csv) {
+volatile std::sig_atomic_t g_interrupt = 0;
+extern "C" void on_sigint(int) { g_interrupt = 1; }
+
+/// Options of `swsph run`.
+struct run_options {
+  std::string case_path, out_dir, trace, restart;
+  std::vector<std::string> sets;
+  bool quiet = false, particles_csv = false;
+  double checkpoint_every = 0;
+};
+
+int cmd_run(run_options ro, const common_options& o) {
   const auto backend = engine::backend_from_name(o.backend);
   const int threads = resolved_threads(o.threads);
-  const auto cfg = systems::load_case(case_path, sets);
-  if (out_dir.empty()) out_dir = "out/" + cfg.name;
+  if (ro.case_path.empty() == ro.restart.empty())
+    throw engine::input_error("give either a case file or --restart CHECKPOINT");
+  if (ro.checkpoint_every < 0) throw engine::input_error("--checkpoint-every must be > 0 s");
+  const auto cfg = ro.restart.empty() ? systems::load_case(ro.case_path, ro.sets)
+                                      : systems::simulation::checkpoint_case(ro.restart);
+  if (!ro.restart.empty() && !ro.sets.empty())
+    throw engine::input_error("--set cannot change a restarted run (the checkpoint carries the case)");
+  auto& out_dir = ro.out_dir;
+  if (out_dir.empty())
+    out_dir = ro.restart.empty() ? "out/" + cfg.name
+                                 : std::filesystem::path(ro.restart).parent_path().string() + "/restart";
+  if (out_dir.empty()) out_dir = ".";
   {
     std::error_code ec;
     std::filesystem::create_directories(out_dir, ec);
@@ -92,8 +114,18 @@ int cmd_run(const std::string& case_path, std::string out_dir, const common_opti
   engine::system_registry reg;
   systems::register_solver_systems(reg);
   systems::simulation sim(cfg, backend, threads, reg);
-  sim.initialise();
-  sim.profiler().enable_trace(!trace.empty());
+  double mass0 = 0;
+  if (ro.restart.empty()) {
+    sim.initialise();
+    mass0 = sim.total_mass();
+  } else {
+    mass0 = sim.restore(ro.restart);
+    spdlog::info("restarted from {} at t = {} s (step {})", ro.restart, sim.world().clock().time,
+                 sim.world().clock().step);
+  }
+  sim.profiler().enable_trace(!ro.trace.empty());
+  sim.set_interrupt(&g_interrupt);
+  std::signal(SIGINT, on_sigint);
   spdlog::info("case '{}' ({}), {}-D, {} fluid particles, kernel {}, stabiliser {}{}, backend {} x {}", cfg.name,
                cfg.path, cfg.dimension, sim.fluid_count(), cfg.kernel, cfg.stabiliser, cfg.muscl ? " + MUSCL" : "",
                sim.scheduler().name(), sim.scheduler().threads());
@@ -102,39 +134,102 @@ int cmd_run(const std::string& case_path, std::string out_dir, const common_opti
     std::ofstream dot(out_dir + "/pipeline.dot");
     dot << sim.step_pipeline().dump_dot();
   }
+  const double t_start = sim.world().clock().time;
   systems::case_metrics metrics(cfg, out_dir);
-  metrics.observe(sim, 0.0, false);
+  metrics.observe(sim, t_start, false);
   systems::field_output fields(cfg, out_dir, sim);
-  fields.write(sim, 0.0, false);
-  const auto stops = systems::output_stops(cfg);
+  if (ro.restart.empty()) fields.write(sim, 0.0, false);
+  // Stops: outputs, checkpoints, the end; a restarted run continues with the stops after its time.
+  auto outputs = systems::output_stops(cfg);
+  std::vector<double> stops = outputs;
+  if (ro.checkpoint_every > 0)
+    for (double t = ro.checkpoint_every; t < cfg.t_end * (1 - 1e-12); t += ro.checkpoint_every) stops.push_back(t);
+  std::sort(stops.begin(), stops.end());
+  stops.erase(std::unique(stops.begin(), stops.end(),
+                          [&](double a, double b) { return std::abs(a - b) <= 1e-9 * std::max(1.0, cfg.t_end); }),
+              stops.end());
+  auto is_output = [&](double t) {
+    return std::any_of(outputs.begin(), outputs.end(),
+                       [&](double v) { return std::abs(v - t) <= 1e-9 * std::max(1.0, cfg.t_end); });
+  };
+  auto is_checkpoint = [&](double t) {
+    if (ro.checkpoint_every <= 0) return false;
+    const double k = std::round(t / ro.checkpoint_every);
+    return k >= 1 && std::abs(k * ro.checkpoint_every - t) <= 1e-9 * std::max(1.0, cfg.t_end);
+  };
+  std::ofstream balance(out_dir + "/mass_balance.csv", ro.restart.empty() ? std::ios::trunc : std::ios::app);
+  if (ro.restart.empty()) balance << "time,total_mass,inflow_mass,outflow_mass,relative_drift\n";
+  auto log_balance = [&] {
+    const double m = sim.total_mass();
+    char buf[160];
+    std::snprintf(buf, sizeof buf, "%.10g,%.17g,0,0,%.6e\n", sim.world().clock().time, m,
+                  mass0 > 0 ? (m - mass0) / mass0 : 0.0);
+    balance << buf;
+    balance.flush();
+  };
+  if (ro.restart.empty()) log_balance();
+  auto checkpoint = [&](const std::string& name) {
+    sim.save_checkpoint(out_dir + "/" + name, mass0);
+    sim.save_checkpoint(out_dir + "/checkpoint_latest.bin", mass0);
+    spdlog::info("checkpoint {}/{} at t = {} s", out_dir, name, sim.world().clock().time);
+  };
   const auto t0 = std::chrono::steady_clock::now();
   std::uint64_t particle_steps = 0;
   int exit_code = 0;
+  std::size_t output_index = 0;
   try {
     for (std::size_t k = 0; k < stops.size(); ++k) {
+      if (stops[k] <= t_start + 1e-9 * std::max(1.0, cfg.t_end)) continue;
       const auto steps_before = sim.world().clock().step;
       const auto n = sim.fluid_count();
       sim.advance_to(stops[k]);
       particle_steps += (sim.world().clock().step - steps_before) * n;
-      metrics.observe(sim, stops[k], k + 1 == stops.size());
-      fields.write(sim, stops[k], k + 1 == stops.size());
-      if (particles_csv) {
+      if (sim.interrupted()) {
+        spdlog::warn("interrupted at t = {} s (step {}): writing a checkpoint and the outputs so far",
+                     sim.world().clock().time, sim.world().clock().step);
         char name[64];
-        std::snprintf(name, sizeof name, "/particles_%04zu.csv", k + 1);
-        write_particles_csv(sim, out_dir + name);
+        std::snprintf(name, sizeof name, "checkpoint_step%06llu.bin",
+                      static_cast<unsigned long long>(sim.world().clock().step));
+        checkpoint(name);
+        exit_code = 130;
+        break;
+      }
+      const bool last = k + 1 == stops.size();
+      if (is_output(stops[k])) {
+        ++output_index;
+        metrics.observe(sim, stops[k], last);
+        fields.write(sim, stops[k], last);
+        log_balance();
+        if (ro.particles_csv) {
+          char name[64];
+          std::snprintf(name, sizeof name, "/particles_%04zu.csv", output_index);
+          write_particles_csv(sim, out_dir + name);
+        }
+      }
+      if (is_checkpoint(stops[k]) && !last) {
+        char name[64];
+        std::snprintf(name, sizeof name, "checkpoint_t%.6g.bin", stops[k]);
+        checkpoint(name);
       }
       const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-      if (!quiet)
-        spdlog::info("t = {:.4g} / {:.4g} s, step {}, dt {:.3g} s, {} particles, {:.3g} particle-steps/s",
+      const double done = (stops[k] - t_start) / std::max(1e-300, cfg.t_end - t_start);
+      if (!ro.quiet)
+        spdlog::info("t = {:.4g} / {:.4g} s, step {}, dt {:.3g} s, {} particles, {:.3g} particle-steps/s, ETA {:.0f} s",
                      stops[k], cfg.t_end, sim.world().clock().step, sim.world().clock().dt, sim.fluid_count(),
-                     el > 0 ? static_cast<double>(particle_steps) / el : 0.0);
+                     el > 0 ? static_cast<double>(particle_steps) / el : 0.0,
+                     done > 0 ? el * (1 - done) / done : 0.0);
     }
   } catch (const engine::simulation_error& e) {
     spdlog::error("{}", e.what());
     exit_code = 3;
+    try {
+      checkpoint("checkpoint_failed.bin");  // the state that failed, for diagnosis
+    } catch (const std::exception& ce) {
+      spdlog::error("{}", ce.what());
+    }
   }
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  if (exit_code != 0) fields.write(sim, sim.world().clock().time, true);  // the state that failed, for diagnosis
+  if (exit_code == 3) fields.write(sim, sim.world().clock().time, true);
   metrics.write_json();
   {
     std::ofstream js(out_dir + "/run_summary.json");
@@ -145,12 +240,14 @@ int cmd_run(const std::string& case_path, std::string out_dir, const common_opti
        << ",\"fluid_particles\":" << sim.fluid_count() << ",\"completed\":" << (exit_code == 0 ? "true" : "false")
        << "}\n";
   }
-  if (!trace.empty()) sim.profiler().write_chrome_trace(trace);
-  if (!quiet) std::printf("%s", sim.profiler().table().c_str());
+  if (!ro.trace.empty()) sim.profiler().write_chrome_trace(ro.trace);
+  if (!ro.quiet) std::printf("%s", sim.profiler().table().c_str());
   std::printf("metrics (%s/metrics.json):\n", out_dir.c_str());
   for (const auto& [k, v] : metrics.values()) std::printf("  %-36s %.6g\n", k.c_str(), v);
-  spdlog::info("{} steps in {:.2f} s wall ({:.3g} particle-steps/s); outputs in {}", sim.world().clock().step, wall,
-               wall > 0 ? static_cast<double>(particle_steps) / wall : 0.0, out_dir);
+  const double m = sim.total_mass();
+  spdlog::info("{} steps in {:.2f} s wall ({:.3g} particle-steps/s); mass {:.10g} kg, drift {:.3e}; outputs in {}",
+               sim.world().clock().step, wall, wall > 0 ? static_cast<double>(particle_steps) / wall : 0.0, m,
+               mass0 > 0 ? (m - mass0) / mass0 : 0.0, out_dir);
   return exit_code;
 }
 
@@ -187,18 +284,17 @@ int main(int argc, char** argv) {
   common_options o;
 
   auto* run = app.add_subcommand("run", "run a case file");
-  std::string case_path, out_dir, trace;
-  bool quiet = false;
-  std::vector<std::string> sets;
-  run->add_option("case", case_path, "path to case.toml")->required();
-  run->add_option("--out", out_dir, "output directory (default out/<case name>)");
-  run->add_flag("--quiet", quiet, "no progress lines or timing table");
-  bool particles_csv = false;
-  run->add_flag("--particles-csv", particles_csv, "write the fluid particles as particles_NNNN.csv at each output");
+  run_options ro;
+  run->add_option("case", ro.case_path, "path to case.toml (or give --restart)");
+  run->add_option("--out", ro.out_dir, "output directory (default out/<case name>)");
+  run->add_flag("--quiet", ro.quiet, "no progress lines or timing table");
+  run->add_flag("--particles-csv", ro.particles_csv, "write the fluid particles as particles_NNNN.csv at each output");
+  run->add_option("--checkpoint-every", ro.checkpoint_every, "write DIR/checkpoint_t<T>.bin every T s of simulated time");
+  run->add_option("--restart", ro.restart, "continue the run saved in this checkpoint");
   run->add_option("--threads", o.threads, "worker threads (default: all hardware threads)");
   run->add_option("--backend", o.backend, "serial, openmp or tbb")->capture_default_str();
-  run->add_option("--set", sets, "override a case key: table.key=value (repeatable)");
-  run->add_option("--trace", trace, "write a Chrome-trace JSON of every system call");
+  run->add_option("--set", ro.sets, "override a case key: table.key=value (repeatable)");
+  run->add_option("--trace", ro.trace, "write a Chrome-trace JSON of every system call");
 
   auto* info = app.add_subcommand("info", "build options, backends, registered systems, DOT graph");
   std::string info_case;
@@ -236,7 +332,7 @@ int main(int argc, char** argv) {
     spdlog::set_level(lvl);
     if (o.threads < 0 || (run->count("--threads") && o.threads == 0))
       throw engine::input_error("--threads must be at least 1, got " + std::to_string(o.threads));
-    if (*run) return cmd_run(case_path, out_dir, o, sets, trace, quiet, particles_csv);
+    if (*run) return cmd_run(ro, o);
     if (*info) return cmd_info(info_case);
     if (*cbench) {
       cb.threads.clear();

@@ -6,6 +6,7 @@
 #include <algorithm>
 
 #include "components/particle.hpp"
+#include "engine/error.hpp"
 #include "engine/step_context.hpp"
 
 namespace swsph::systems {
@@ -59,6 +60,55 @@ void cell_sort::run(engine::step_context& ctx) {
     st.y0.assign(y.begin(), y.end());
     ++sorts_[k];
     ctx.report("cell_sorts", 1.0);
+  }
+}
+
+namespace {
+template <class T>
+void put(std::ostream& os, const T& v) {
+  os.write(reinterpret_cast<const char*>(&v), sizeof(T));
+}
+template <class T>
+void take(std::istream& is, T& v) {
+  is.read(reinterpret_cast<char*>(&v), sizeof(T));
+}
+void put_vec(std::ostream& os, const std::vector<real>& v) {
+  put<std::uint64_t>(os, v.size());
+  os.write(reinterpret_cast<const char*>(v.data()), static_cast<std::streamsize>(v.size() * sizeof(real)));
+}
+void take_vec(std::istream& is, std::vector<real>& v) {
+  std::uint64_t n = 0;
+  take(is, n);
+  v.resize(n);
+  is.read(reinterpret_cast<char*>(v.data()), static_cast<std::streamsize>(n * sizeof(real)));
+}
+}  // namespace
+
+void cell_sort::save_state(std::ostream& os) const {
+  put<std::uint64_t>(os, state_.size());
+  for (const auto& st : state_) {
+    put<std::uint8_t>(os, st.sorted);
+    put(os, st.epoch);
+    put(os, st.steps_since);
+    put(os, st.cell);
+    put_vec(os, st.x0);
+    put_vec(os, st.y0);
+  }
+}
+
+void cell_sort::load_state(std::istream& is) {
+  std::uint64_t n = 0;
+  take(is, n);
+  if (n != state_.size()) throw engine::lookup_error("checkpoint: cell_sort state for another set of particle sets");
+  for (auto& st : state_) {
+    std::uint8_t sorted = 0;
+    take(is, sorted);
+    st.sorted = sorted != 0;
+    take(is, st.epoch);
+    take(is, st.steps_since);
+    take(is, st.cell);
+    take_vec(is, st.x0);
+    take_vec(is, st.y0);
   }
 }
 

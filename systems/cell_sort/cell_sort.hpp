@@ -35,6 +35,8 @@ class cell_sort final : public engine::system {
   engine::timing_group group() const override { return engine::timing_group::search; }
   void declare(engine::access& a) const override;
   void run(engine::step_context& ctx) override;
+  void save_state(std::ostream& os) const override;
+  void load_state(std::istream& is) override;
   /// Number of sorts done per set (same order as the constructor's sets).
   const std::vector<std::uint64_t>& sorts() const { return sorts_; }
 

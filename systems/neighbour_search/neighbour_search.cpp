@@ -117,6 +117,9 @@ void neighbour_builder::build(engine::parallel& par, const point_cloud& src, con
             test(j);
           });
         }
+        // Lists against a static set are put in index order: their candidate order depends on the cached
+        // grid (history), and a restarted run must sum in the same order as an uninterrupted one.
+        if (static_target_epoch) std::sort(buf.end() - count, buf.end());
         out.offset[i + 1] = count;
       }
     }

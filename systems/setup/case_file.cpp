@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <set>
 #include <sstream>
 #include <toml++/toml.h>
@@ -305,9 +306,20 @@ case_config load_case(const std::string& path, const std::vector<std::string>& o
   std::error_code ec;
   if (!fs::exists(path, ec)) throw input_error("case file '" + path + "' does not exist");
   if (fs::is_directory(path, ec)) throw input_error("case file '" + path + "' is a directory, not a case.toml");
+  std::ifstream f(path, std::ios::binary);
+  if (!f) throw input_error("case file '" + path + "' cannot be read");
+  std::stringstream text;
+  text << f.rdbuf();
+  return load_case_text(text.str(), path, overrides);
+}
+
+case_config load_case_text(const std::string& source, const std::string& path,
+                           const std::vector<std::string>& overrides) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
   toml::table root;
   try {
-    root = toml::parse_file(path);
+    root = toml::parse(source, path);
   } catch (const toml::parse_error& e) {
     std::ostringstream os;
     os << path << ":" << e.source().begin.line << ":" << e.source().begin.column << ": TOML syntax error: "
@@ -318,6 +330,8 @@ case_config load_case(const std::string& path, const std::vector<std::string>& o
 
   case_config c;
   c.path = path;
+  c.source = source;
+  c.overrides = overrides;
   table_reader top(path, "", root);
   auto section = [&](const std::string& name, bool required) -> const toml::table* {
     top.mark(name);

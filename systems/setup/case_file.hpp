@@ -122,6 +122,8 @@ struct output_config {
 /// A parsed, validated case.
 struct case_config {
   std::string path;         ///< file it came from
+  std::string source;       ///< the case file's text (stored in checkpoints)
+  std::vector<std::string> overrides;  ///< --set overrides applied
   std::string name;         ///< [case].name
   std::string description;  ///< [case].description
   int dimension = 2;        ///< 1 or 2
@@ -158,6 +160,9 @@ struct case_config {
 
 /// Reads and validates `path` with `overrides` ("table.key=value"); throws engine::input_error.
 case_config load_case(const std::string& path, const std::vector<std::string>& overrides = {});
+/// Same from the case text itself (checkpoints carry it); `path` names it in errors and resolves data files.
+case_config load_case_text(const std::string& text, const std::string& path,
+                           const std::vector<std::string>& overrides = {});
 
 /// Output stop times of a case: every output_interval, the output_times, and the end, sorted and unique.
 std::vector<double> output_stops(const case_config& c);

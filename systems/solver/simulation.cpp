@@ -6,6 +6,10 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
 
 #include "components/neighbours.hpp"
 #include "engine/neighbour_list.hpp"
@@ -29,6 +33,7 @@
 namespace swsph::systems {
 
 using namespace components;
+namespace neighbours = components::neighbours;
 
 namespace {
 bool flag(const engine::parameters& p, const std::string& k) { return p.number(k, 0) != 0; }
@@ -164,10 +169,9 @@ engine::pipeline simulation::make_pipeline(bool initialisation) {
   return pl;
 }
 
-void simulation::initialise() {
+void simulation::create_sets(std::vector<std::pair<bool, double>>* init) {
   auto& fluid = world_.add_set("fluid");
-  std::vector<std::pair<bool, double>> init;
-  generate_fluid(case_, fluid, &init);
+  generate_fluid(case_, fluid, init);
   for (auto* col : {&fluid}) {
     col->add<mass>();
     col->add<reference_mass>();
@@ -204,10 +208,16 @@ void simulation::initialise() {
     auto& lines = world_.emplace<std::vector<wall_line>>(wall_segments_resource);
     for (const auto& w : case_.walls) lines.push_back({w.x0, w.y0, w.x1, w.y1});
   }
+  if (has_bed()) generate_bed(case_, world_.add_set("bed"));
+}
+
+void simulation::initialise() {
+  std::vector<std::pair<bool, double>> init;
+  create_sets(&init);
+  auto& fluid = world_.set("fluid");
   auto& st = world_.get<solver_settings>(settings_resource);
   if (has_bed()) {
-    auto& bed = world_.add_set("bed");
-    generate_bed(case_, bed);
+    auto& bed = world_.set("bed");
     // Bed at the fluid particles before the depth is known (scheme.md §5.2).
     engine::pipeline pre;
     engine::parameters p;
@@ -261,10 +271,7 @@ void simulation::initialise() {
     auto h0 = fluid.get<reference_smoothing_length>();
     st.epsilon = real(0.1) * *std::max_element(h0.begin(), h0.end());
   }
-  init_ = make_pipeline(true);
-  step_ = make_pipeline(false);
-  for (auto* pl : {&init_, &step_})
-    for (auto& n : pl->nodes()) n.sys->attach(world_);
+  finish_setup();
   init_scheduler_->prepare(init_);
   init_scheduler_->run_step(world_);
   if (case_.splitting.enabled) {
@@ -276,8 +283,155 @@ void simulation::initialise() {
     auto& node = step_.nodes()[step_.index_of("particle_splitting")];
     static_cast<particle_splitting&>(*node.sys).settings().area_max0 = amax;
   }
+}
+
+void simulation::finish_setup() {
+  init_ = make_pipeline(true);
+  step_ = make_pipeline(false);
+  for (auto* pl : {&init_, &step_})
+    for (auto& n : pl->nodes()) n.sys->attach(world_);
   scheduler_->prepare(step_);
   scheduler_->add_observer(&profiler_);
+}
+
+namespace {
+constexpr char checkpoint_magic[8] = {'S', 'W', 'S', 'P', 'H', 'C', 'K', '1'};
+template <class T>
+void put(std::ostream& os, const T& v) {
+  os.write(reinterpret_cast<const char*>(&v), sizeof(T));
+}
+template <class T>
+T take(std::istream& is) {
+  T v{};
+  is.read(reinterpret_cast<char*>(&v), sizeof(T));
+  return v;
+}
+void put_string(std::ostream& os, const std::string& s) {
+  put<std::uint64_t>(os, s.size());
+  os.write(s.data(), static_cast<std::streamsize>(s.size()));
+}
+std::string take_string(std::istream& is, const std::string& path) {
+  const auto n = take<std::uint64_t>(is);
+  if (!is || n > (std::uint64_t(1) << 30)) throw engine::input_error("checkpoint '" + path + "' is corrupt");
+  std::string s(n, '\0');
+  is.read(s.data(), static_cast<std::streamsize>(n));
+  return s;
+}
+/// Reads the header; leaves `is` at the state.
+case_config read_header(std::istream& is, const std::string& path) {
+  char magic[8];
+  is.read(magic, 8);
+  if (!is || std::memcmp(magic, checkpoint_magic, 8) != 0)
+    throw engine::input_error("'" + path + "' is not a swsph checkpoint");
+  const auto real_size = take<std::uint32_t>(is);
+  if (real_size != sizeof(real))
+    throw engine::input_error("checkpoint '" + path + "' was written by a build with another real type");
+  const auto case_path = take_string(is, path);
+  const auto text = take_string(is, path);
+  const auto n = take<std::uint64_t>(is);
+  std::vector<std::string> overrides;
+  for (std::uint64_t k = 0; k < n && is; ++k) overrides.push_back(take_string(is, path));
+  return load_case_text(text, case_path, overrides);
+}
+}  // namespace
+
+void simulation::save_checkpoint(const std::string& path, double extra) const {
+  const std::string tmp = path + ".tmp";
+  {
+    std::ofstream os(tmp, std::ios::binary | std::ios::trunc);
+    if (!os) throw engine::input_error("cannot write checkpoint '" + tmp + "'");
+    os.write(checkpoint_magic, 8);
+    put<std::uint32_t>(os, sizeof(real));
+    put_string(os, case_.path);
+    put_string(os, case_.source);
+    put<std::uint64_t>(os, case_.overrides.size());
+    for (const auto& o : case_.overrides) put_string(os, o);
+    auto& w = const_cast<engine::world&>(world_);
+    put(os, w.clock());
+    put(os, w.get<solver_settings>(settings_resource));
+    put(os, extra);
+    put<std::uint64_t>(os, step_.nodes().size());
+    for (const auto& n : step_.nodes()) {
+      std::ostringstream state;
+      n.sys->save_state(state);
+      put_string(os, n.sys->name());
+      put_string(os, state.str());
+    }
+    const auto names = w.set_names();
+    put<std::uint64_t>(os, names.size());
+    for (const auto& name : names) w.set(name).save(os);
+    // The neighbour lists built at the end of the last step are read by the next step's forces.
+    std::vector<std::string> lists;
+    for (auto nl : {neighbours::fluid_fluid, neighbours::fluid_virtual, neighbours::fluid_bed,
+                    neighbours::fluid_open_boundary})
+      if (w.has(nl)) lists.emplace_back(nl);
+    put<std::uint64_t>(os, lists.size());
+    for (const auto& name : lists) {
+      const auto& l = w.get<engine::neighbour_list>(name);
+      put_string(os, name);
+      put<std::uint64_t>(os, l.offset.size());
+      os.write(reinterpret_cast<const char*>(l.offset.data()), static_cast<std::streamsize>(l.offset.size() * 4));
+      put<std::uint64_t>(os, l.index.size());
+      os.write(reinterpret_cast<const char*>(l.index.data()), static_cast<std::streamsize>(l.index.size() * 4));
+    }
+    if (!os) throw engine::input_error("error while writing checkpoint '" + tmp + "'");
+  }
+  std::error_code ec;
+  std::filesystem::rename(tmp, path, ec);
+  if (ec) throw engine::input_error("cannot move checkpoint to '" + path + "': " + ec.message());
+}
+
+case_config simulation::checkpoint_case(const std::string& path) {
+  std::ifstream is(path, std::ios::binary);
+  if (!is) throw engine::input_error("checkpoint '" + path + "' does not exist or cannot be read");
+  return read_header(is, path);
+}
+
+double simulation::restore(const std::string& path) {
+  std::ifstream is(path, std::ios::binary);
+  if (!is) throw engine::input_error("checkpoint '" + path + "' does not exist or cannot be read");
+  (void)read_header(is, path);
+  create_sets(nullptr);
+  auto& w = world_;
+  w.clock() = take<engine::sim_clock>(is);
+  w.get<solver_settings>(settings_resource) = take<solver_settings>(is);
+  const double extra = take<double>(is);
+  finish_setup();
+  const auto nodes = take<std::uint64_t>(is);
+  if (nodes != step_.nodes().size())
+    throw engine::input_error("checkpoint '" + path + "' holds another pipeline (" + std::to_string(nodes) +
+                              " systems, this case builds " + std::to_string(step_.nodes().size()) + ")");
+  for (std::uint64_t k = 0; k < nodes; ++k) {
+    const auto name = take_string(is, path);
+    const auto state = take_string(is, path);
+    auto& n = step_.nodes()[step_.index_of(name)];
+    std::istringstream ss(state);
+    n.sys->load_state(ss);
+  }
+  const auto sets = take<std::uint64_t>(is);
+  try {
+    for (std::uint64_t k = 0; k < sets; ++k) {
+      const auto pos = is.tellg();
+      const auto name = take_string(is, path);
+      is.seekg(pos);
+      if (!w.has_set(name)) throw engine::input_error("checkpoint '" + path + "' has a set '" + name + "' this case lacks");
+      w.set(name).load(is);
+    }
+  } catch (const engine::lookup_error& e) {
+    throw engine::input_error("checkpoint '" + path + "': " + e.what());
+  }
+  const auto lists = take<std::uint64_t>(is);
+  for (std::uint64_t k = 0; k < lists && is; ++k) {
+    const auto name = take_string(is, path);
+    if (!w.has(name)) throw engine::input_error("checkpoint '" + path + "' has a list '" + name + "' this case lacks");
+    auto& l = w.get<engine::neighbour_list>(name);
+    l.offset.resize(take<std::uint64_t>(is));
+    is.read(reinterpret_cast<char*>(l.offset.data()), static_cast<std::streamsize>(l.offset.size() * 4));
+    l.index.resize(take<std::uint64_t>(is));
+    is.read(reinterpret_cast<char*>(l.index.data()), static_cast<std::streamsize>(l.index.size() * 4));
+  }
+  if (!is) throw engine::input_error("checkpoint '" + path + "' is truncated");
+  return extra;
 }
 
 void simulation::step(double stop) {
@@ -288,7 +442,14 @@ void simulation::step(double stop) {
 void simulation::advance_to(double t) {
   auto& clock = world_.clock();
   const double tol = 1e-9 * std::max(1.0, std::abs(t));
-  while (clock.time < t - tol) step(t);
+  interrupted_ = false;
+  while (clock.time < t - tol) {
+    if (interrupt_ && *interrupt_) {
+      interrupted_ = true;
+      return;
+    }
+    step(t);
+  }
   clock.time = std::max(clock.time, t);  // remove round-off so output times read exactly
 }
 

@@ -9,6 +9,7 @@
 /// removed: dry start), m = ρ_w d A, then one pass of cell_sort..gradients with D = 0 and Δt = 0, which
 /// replaces ρ_w d by the SPH sum and sets h, α, L and the gradients.
 
+#include <csignal>
 #include <memory>
 #include <string>
 
@@ -35,8 +36,23 @@ class simulation {
   simulation(case_config c, engine::backend_kind backend, int threads, const engine::system_registry& registry);
   /// Generates particles and runs the initialisation pass. Throws input_error for an impossible case.
   void initialise();
-  /// Runs steps until the clock reaches `t` (steps land on it exactly).
+  /// Runs steps until the clock reaches `t` (steps land on it exactly), or until `*interrupt` becomes true
+  /// between two steps (see set_interrupt).
   void advance_to(double t);
+  /// Flag polled between steps (e.g. set by SIGINT); nullptr = none.
+  void set_interrupt(const volatile std::sig_atomic_t* flag) { interrupt_ = flag; }
+  /// Whether the last advance_to stopped on the interrupt flag.
+  bool interrupted() const { return interrupted_; }
+
+  /// Writes a checkpoint (case text, overrides, clock, settings, system states, every particle set) to
+  /// `path` atomically (tmp + rename), so a killed run never leaves a corrupt checkpoint. `extra` is kept
+  /// for the caller (e.g. the initial mass of the mass balance).
+  void save_checkpoint(const std::string& path, double extra) const;
+  /// Instead of initialise(): rebuilds the sets and pipelines and restores the state of `path` (written by
+  /// save_checkpoint for the same case); returns the caller's `extra`. Throws input_error on a bad file.
+  double restore(const std::string& path);
+  /// The case text and overrides stored in a checkpoint, to build the case_config before restore().
+  static case_config checkpoint_case(const std::string& path);
   /// Runs one step, landing no later than `stop`.
   void step(double stop);
 
@@ -67,8 +83,9 @@ class simulation {
   bool has_bed_data() const { return case_.bed.has_value(); }
 
  private:
-  void build_pipelines();
   engine::pipeline make_pipeline(bool initialisation);
+  void create_sets(std::vector<std::pair<bool, double>>* init);
+  void finish_setup();
 
   case_config case_;
   const engine::system_registry& registry_;
@@ -78,6 +95,8 @@ class simulation {
   std::unique_ptr<engine::scheduler> scheduler_;
   std::unique_ptr<engine::scheduler> init_scheduler_;
   engine::profiler profiler_;
+  const volatile std::sig_atomic_t* interrupt_ = nullptr;
+  bool interrupted_ = false;
 };
 
 }  // namespace swsph::systems

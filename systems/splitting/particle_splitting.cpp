@@ -79,6 +79,16 @@ void particle_splitting::run(engine::step_context& ctx) {
   ctx.report("splits", static_cast<double>(candidates_.size()));
 }
 
+void particle_splitting::save_state(std::ostream& os) const {
+  os.write(reinterpret_cast<const char*>(&settings_.area_max0), sizeof(double));
+  os.write(reinterpret_cast<const char*>(&total_), sizeof(total_));
+}
+
+void particle_splitting::load_state(std::istream& is) {
+  is.read(reinterpret_cast<char*>(&settings_.area_max0), sizeof(double));
+  is.read(reinterpret_cast<char*>(&total_), sizeof(total_));
+}
+
 void split_velocity::declare(engine::access& a) const {
   a.read<depth>("fluid").read<density>("fluid").read<mass>("fluid").read<engine::particle_id>("fluid");
   a.write<velocity_x>("fluid").write<velocity_y>("fluid").write<half_velocity_x>("fluid");

@@ -73,6 +73,8 @@ class particle_splitting final : public engine::system {
   void declare(engine::access& a) const override;
   void attach(engine::world& w) override;
   void run(engine::step_context& ctx) override;
+  void save_state(std::ostream& os) const override;
+  void load_state(std::istream& is) override;
   /// Splits done so far.
   std::uint64_t total_splits() const { return total_; }
   /// The settings (area_max0 is set by the simulation at start-up).

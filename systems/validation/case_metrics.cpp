@@ -39,7 +39,8 @@ std::string case_metrics::csv_path(const std::string& name) const { return out_d
 
 void case_metrics::observe(simulation& sim, double t, bool final) {
   const double m = sim.total_mass();
-  if (t == 0) {
+  if (!started_) {  // the first observation: t = 0, or the restart time of a restarted run
+    started_ = true;
     mass0_ = m;
     values_["particles_initial"] = static_cast<double>(sim.fluid_count());
     auto& w = sim.world();

@@ -58,6 +58,7 @@ class case_metrics {
   case_config case_;
   std::string out_dir_;
   double mass0_ = 0;
+  bool started_ = false;
   std::map<std::string, double> values_;
   std::vector<std::vector<double>> series_;  // per-output rows of the series metrics
   std::vector<std::vector<double>> gauge_rows_;  // time, then depth/surface/u/v per gauge

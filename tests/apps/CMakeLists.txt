@@ -29,3 +29,10 @@ swsph_cli_fails(fluid_outside "fluid\\[0\\] lies \\(partly\\) outside the \\[dom
 swsph_cli_fails(unknown_stabiliser "key 'numerics.stabiliser': expected riemann, lax_friedrichs or artificial_viscosity" run ${SWSPH_CASES}/dam_break_1d_dry/case.toml --set numerics.stabiliser=roe)
 swsph_cli_fails(bad_override "--set 'numerics': expected table.key=value" run ${SWSPH_CASES}/dam_break_1d_dry/case.toml --set numerics)
 swsph_cli_test(bench "particle-steps/s.*speed-up" bench ${SWSPH_CASES}/dam_break_1d_wet/case.toml --steps 5 --warmup 2 --threads 1,2 --backend openmp,tbb)
+# A corpus of malformed case files (tests/data/bad_cases, one defect each, `# expect: <regex>` first line): each
+# must be rejected with exit 2, a message naming the file and matching the regex. Defects the reader does not
+# catch yet are kept in tests/data/bad_cases_undetected (not run).
+add_test(NAME cli_bad_case_corpus COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:swsph> -DDIR=${PROJECT_SOURCE_DIR}/tests/data/bad_cases -P ${CMAKE_CURRENT_SOURCE_DIR}/check_bad_cases.cmake)
+add_test(NAME cli_bad_case_corpus_size COMMAND ${CMAKE_COMMAND} -DDIR=${PROJECT_SOURCE_DIR}/tests/data/bad_cases -DEXE=unused
+         -DMIN_FILES=30 -DCOUNT_ONLY=ON -P ${CMAKE_CURRENT_SOURCE_DIR}/check_bad_cases.cmake)
+swsph_cli_fails(unwritable_out_dir "cannot create output directory '.*README\\.md/sub'" run ${SWSPH_CASES}/dam_break_1d_dry/case.toml --out ${PROJECT_SOURCE_DIR}/README.md/sub)
