@@ -23,6 +23,13 @@ class tbb_scheduler final : public scheduler {
   void prepare(pipeline& p) override {
     set_pipeline(p);
     nodes_.clear();
+    // The graph is built inside the backend's arena: a flow graph runs its tasks in the arena it was created
+    // in, and the systems' parallel loops then find that arena's workers (built outside, the graph ran in
+    // the default arena and every nested loop ran on one thread).
+    par_->execute([&] { build_graph(p); });
+  }
+
+  void build_graph(pipeline& p) {
     graph_ = std::make_unique<tbb::flow::graph>();
     start_ = std::make_unique<tbb::flow::broadcast_node<tbb::flow::continue_msg>>(*graph_);
     const auto n = p.nodes().size();

@@ -8,6 +8,7 @@
 
 #include "components/particle.hpp"
 #include "components/shallow_water.hpp"
+#include "engine/error.hpp"
 
 namespace swsph::systems {
 
@@ -15,6 +16,15 @@ using namespace components;
 
 field_output::field_output(const case_config& c, std::string out_dir, simulation& sim)
     : case_(c), dir_(std::move(out_dir)) {
+  // Unknown output columns are a case-file error, reported before the run starts.
+  auto& f = sim.world().set("fluid");
+  for (const auto& col : case_.output.columns)
+    if (!f.has(col)) {
+      std::string known;
+      for (const auto& n : vtu_writable_columns(f)) known += (known.empty() ? "" : ", ") + n;
+      throw engine::input_error(case_.path + ": key 'output.columns': unknown fluid column '" + col +
+                                "' (columns: " + known + ")");
+    }
   if (case_.output.vtu) pvd_ = std::make_unique<pvd_collection>(dir_ + "/fluid.pvd");
   if (case_.output.raster_cell > 0 && case_.dimension == 2)
     raster_ = std::make_unique<raster_accumulator>(

@@ -21,7 +21,8 @@
 ///                the seed does, same results up to round-off, slower);
 ///                flat: elevation; cosine_hump: centre, width, height (b = height/2·(1 + cos(2π(x−centre)/width))
 ///                for |x − centre| < width/2, in x); paraboloid: centre = [x, y], radius (a), height (z0)
-///                (b = z0 r²/a²); file: file = "bed.csv" (columns x, y, elevation, manning; relative to the case)
+///                (b = z0 r²/a²); file: file = "bed.csv" (columns x, y, elevation, manning, spacing; relative to
+///                the case)
 ///   [[fluid]]    x = [min, max], y = [min, max] (2-D), spacing (> 0), depth (>= 0) or surface (m, a number, or
 ///                [left, right] in 1-D / [sw, se, nw, ne] in 2-D for a linear/bilinear surface), velocity = [u(, v)]
 ///   [[wall]]     1-D: x (m), normal (+1 or -1). 2-D: start = [x, y], end = [x, y], normal = [nx, ny] (into the

@@ -208,7 +208,13 @@ void simulation::create_sets(std::vector<std::pair<bool, double>>* init) {
     auto& lines = world_.emplace<std::vector<wall_line>>(wall_segments_resource);
     for (const auto& w : case_.walls) lines.push_back({w.x0, w.y0, w.x1, w.y1});
   }
-  if (has_bed()) generate_bed(case_, world_.add_set("bed"));
+  if (has_bed()) {
+    try {
+      generate_bed(case_, world_.add_set("bed"));
+    } catch (const engine::input_error& e) {
+      throw engine::input_error(case_.path + ": key 'bed.file': " + e.what());
+    }
+  }
 }
 
 void simulation::initialise() {
