@@ -4,6 +4,7 @@
 #include "systems/timestep/cfl_timestep.hpp"
 
 #include <cmath>
+#include <cstdio>
 #include <limits>
 
 #include "components/neighbours.hpp"
@@ -85,11 +86,16 @@ void cfl_timestep::run(engine::step_context& ctx) {
                                 " has depth " + std::to_string(d[b.i]) + ", velocity (" + std::to_string(u[b.i]) +
                                 ", " + std::to_string(v[b.i]) + ")");
     dt = std::min<double>(dt, st.cfl * static_cast<double>(b.t));
-    if (!(dt > 1e-12 * std::max(1.0, clock.time)))
-      throw engine::simulation_error("time step collapsed to " + std::to_string(dt) + " s at t = " +
-                                     std::to_string(clock.time) + " s (step " + std::to_string(clock.step) +
-                                     "), limited by fluid particle id " + std::to_string(ids[b.i]) + " (h " +
-                                     std::to_string(h[b.i]) + " m, depth " + std::to_string(d[b.i]) + " m)");
+    if (!(dt > 1e-12 * std::max(1.0, clock.time))) {
+      char msg[320];
+      std::snprintf(msg, sizeof msg,
+                    "time step collapsed to %g s at t = %g s (step %llu), limited by fluid particle id %llu "
+                    "(h %g m, depth %g m, speed %g m/s)",
+                    dt, clock.time, static_cast<unsigned long long>(clock.step),
+                    static_cast<unsigned long long>(ids[b.i]), static_cast<double>(h[b.i]),
+                    static_cast<double>(d[b.i]), std::hypot(static_cast<double>(u[b.i]), static_cast<double>(v[b.i])));
+      throw engine::simulation_error(msg);
+    }
   }
   const double to_stop = clock.next_stop - clock.time;
   if (to_stop > 0 && dt > to_stop) dt = to_stop;

@@ -36,3 +36,8 @@ add_test(NAME cli_bad_case_corpus COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:s
 add_test(NAME cli_bad_case_corpus_size COMMAND ${CMAKE_COMMAND} -DDIR=${PROJECT_SOURCE_DIR}/tests/data/bad_cases -DEXE=unused
          -DMIN_FILES=30 -DCOUNT_ONLY=ON -P ${CMAKE_CURRENT_SOURCE_DIR}/check_bad_cases.cmake)
 swsph_cli_fails(unwritable_out_dir "cannot create output directory '.*README\\.md/sub'" run ${SWSPH_CASES}/dam_break_1d_dry/case.toml --out ${PROJECT_SOURCE_DIR}/README.md/sub)
+# An invalid state mid-run: exit 3, the particle id, step and time named, outputs and a checkpoint kept.
+add_test(NAME cli_invalid_state_mid_run COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:swsph>
+         "-DARGS=run;${SWSPH_CASES}/dam_break_1d_dry/case.toml;--out;${CMAKE_CURRENT_BINARY_DIR}/out_invalid;--set;physics.gravity=1e200"
+         "-DREGEX=time step collapsed to .* at t = 0 s \\(step 0\\), limited by fluid particle id [0-9]+"
+         -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_failure.cmake)
