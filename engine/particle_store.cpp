@@ -3,6 +3,8 @@
 
 #include "engine/particle_store.hpp"
 
+#include "engine/binary_io.hpp"
+
 #include <limits>
 
 namespace swsph::engine {
@@ -104,25 +106,14 @@ std::size_t particle_store::index_of(particle_id_t id) const {
 namespace {
 template <class T>
 void put(std::ostream& os, const T& v) {
-  os.write(reinterpret_cast<const char*>(&v), sizeof(T));
+  put_binary(os, v);
 }
 template <class T>
 T get_value(std::istream& is) {
-  T v{};
-  is.read(reinterpret_cast<char*>(&v), sizeof(T));
-  return v;
+  return take_binary<T>(is);
 }
-void put_string(std::ostream& os, const std::string& s) {
-  put<std::uint64_t>(os, s.size());
-  os.write(s.data(), static_cast<std::streamsize>(s.size()));
-}
-std::string get_string(std::istream& is) {
-  const auto n = get_value<std::uint64_t>(is);
-  if (n > (1u << 20)) throw lookup_error("checkpoint: corrupt string length");
-  std::string s(n, '\0');
-  is.read(s.data(), static_cast<std::streamsize>(n));
-  return s;
-}
+void put_string(std::ostream& os, const std::string& s) { put_binary_string(os, s); }
+std::string get_string(std::istream& is) { return take_binary_string(is, "checkpoint"); }
 }  // namespace
 
 void particle_store::save(std::ostream& os) const {

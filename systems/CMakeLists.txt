@@ -2,6 +2,7 @@
 add_library(swsph_systems STATIC
   analytic/dam_break_solutions.cpp
   bed_interpolation/bed_interpolation.cpp
+  boundaries/virtual_images.cpp
   boundaries/wall_crossing_check.cpp
   cell_sort/cell_sort.cpp
   commands/apply_commands.cpp

@@ -48,6 +48,24 @@ int resolved_threads(int requested) {
   return requested;
 }
 
+std::vector<std::string> split_list(const std::string& s);
+
+/// Parses "1,2" into thread counts >= 1.
+std::vector<int> parse_threads(const std::string& list) {
+  std::vector<int> out;
+  for (const auto& s : split_list(list)) {
+    int v = 0;
+    try {
+      v = std::stoi(s);
+    } catch (...) {
+      throw engine::input_error("--threads: '" + s + "' is not an integer");
+    }
+    if (v < 1) throw engine::input_error("--threads must be at least 1, got " + s);
+    out.push_back(v);
+  }
+  return out;
+}
+
 std::vector<std::string> split_list(const std::string& s) {
   std::vector<std::string> out;
   std::size_t a = 0;
@@ -335,17 +353,7 @@ int main(int argc, char** argv) {
     if (*run) return cmd_run(ro, o);
     if (*info) return cmd_info(info_case);
     if (*cbench) {
-      cb.threads.clear();
-      for (const auto& s : split_list(cb_threads)) {
-        int v = 0;
-        try {
-          v = std::stoi(s);
-        } catch (...) {
-          throw engine::input_error("--threads: '" + s + "' is not an integer");
-        }
-        if (v < 1) throw engine::input_error("--threads must be at least 1, got " + s);
-        cb.threads.push_back(v);
-      }
+      cb.threads = parse_threads(cb_threads);
       cb.backends.clear();
       for (const auto& s : split_list(cb_backends)) cb.backends.push_back(engine::backend_from_name(s));
       if (cb.steps < 1) throw engine::input_error("--steps must be at least 1");
@@ -363,17 +371,7 @@ int main(int argc, char** argv) {
         if (!(v >= 1)) throw engine::input_error("--sizes: '" + s + "' must be at least 1");
         sz.push_back(static_cast<std::size_t>(v));
       }
-      std::vector<int> th;
-      for (const auto& s : split_list(bench_threads)) {
-        int v = 0;
-        try {
-          v = std::stoi(s);
-        } catch (...) {
-          throw engine::input_error("--threads: '" + s + "' is not an integer");
-        }
-        if (v < 1) throw engine::input_error("--threads must be at least 1, got " + s);
-        th.push_back(v);
-      }
+      const std::vector<int> th = parse_threads(bench_threads);
       std::vector<engine::backend_kind> bk;
       for (const auto& s : split_list(bench_backends)) bk.push_back(engine::backend_from_name(s));
       return apps::run_search_benchmark(sz, th, bk, seconds, bench_out);

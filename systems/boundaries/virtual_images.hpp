@@ -13,7 +13,9 @@
 
 #include <cmath>
 
+#include "engine/access.hpp"
 #include "engine/neighbour_list.hpp"
+#include "engine/step_context.hpp"
 #include "engine/real.hpp"
 
 namespace swsph::systems {
@@ -29,6 +31,11 @@ struct mirror_image {
 struct virtual_view {
   std::span<const real> x, y, nx, ny, spacing;  ///< positions, inward normals, Δv
 };
+
+/// Declares the reads of the virtual columns images need (and the fluid-virtual list).
+void declare_virtual_reads(engine::access& a);
+/// The virtual columns, read through the context (which checks the declaration).
+virtual_view read_virtual(engine::step_context& ctx);
 
 /// The fluid particle whose images are wanted.
 struct image_source {

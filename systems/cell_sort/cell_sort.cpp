@@ -6,6 +6,7 @@
 #include <algorithm>
 
 #include "components/particle.hpp"
+#include "engine/binary_io.hpp"
 #include "engine/error.hpp"
 #include "engine/step_context.hpp"
 
@@ -66,11 +67,11 @@ void cell_sort::run(engine::step_context& ctx) {
 namespace {
 template <class T>
 void put(std::ostream& os, const T& v) {
-  os.write(reinterpret_cast<const char*>(&v), sizeof(T));
+  engine::put_binary(os, v);
 }
 template <class T>
 void take(std::istream& is, T& v) {
-  is.read(reinterpret_cast<char*>(&v), sizeof(T));
+  v = engine::take_binary<T>(is);
 }
 void put_vec(std::ostream& os, const std::vector<real>& v) {
   put<std::uint64_t>(os, v.size());

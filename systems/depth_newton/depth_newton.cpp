@@ -26,8 +26,8 @@ void depth_newton::declare(engine::access& a) const {
   a.write<search_smoothing_length>("fluid");
   a.write_resource(neighbours::fluid_fluid).read_resource(settings_resource);
   if (walls_) {
-    a.read<position_x>("virtual").read<position_y>("virtual").read<normal_x>("virtual").read<normal_y>("virtual");
-    a.read<wall_spacing>("virtual").write_resource(neighbours::fluid_virtual);
+    declare_virtual_reads(a);
+    a.write_resource(neighbours::fluid_virtual);
   }
 }
 
@@ -52,8 +52,7 @@ void depth_newton::run(engine::step_context& ctx) {
                                       : &empty;
   virtual_view vv;
   if (walls_)
-    vv = {ctx.read<position_x>("virtual"), ctx.read<position_y>("virtual"), ctx.read<normal_x>("virtual"),
-          ctx.read<normal_y>("virtual"), ctx.read<wall_spacing>("virtual")};
+    vv = read_virtual(ctx);
   const std::size_t n = x.size();
   const int dim = st.dim;
   const real dm = static_cast<real>(dim);

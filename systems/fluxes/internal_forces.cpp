@@ -27,8 +27,7 @@ void internal_forces::declare(engine::access& a) const {
   a.read_resource(neighbours::fluid_fluid).read_resource(settings_resource);
   a.write<internal_accel_x>("fluid").write<internal_accel_y>("fluid").write<continuity_rate>("fluid");
   if (walls_) {
-    a.read<position_x>("virtual").read<position_y>("virtual").read<normal_x>("virtual").read<normal_y>("virtual");
-    a.read<wall_spacing>("virtual").read_resource(neighbours::fluid_virtual);
+    declare_virtual_reads(a);
   }
 }
 
@@ -151,8 +150,7 @@ void internal_forces::run(engine::step_context& ctx) {
   virtual_view vv;
   if (walls_) {
     fv = &ctx.read_resource<engine::neighbour_list>(neighbours::fluid_virtual);
-    vv = {ctx.read<position_x>("virtual"), ctx.read<position_y>("virtual"), ctx.read<normal_x>("virtual"),
-          ctx.read<normal_y>("virtual"), ctx.read<wall_spacing>("virtual")};
+    vv = read_virtual(ctx);
   }
   auto ax = ctx.write<internal_accel_x>("fluid");
   auto ay = ctx.write<internal_accel_y>("fluid");

@@ -27,8 +27,7 @@ void gradients::declare(engine::access& a) const {
   a.write<grad_depth_x>("fluid").write<grad_depth_y>("fluid").write<grad_u_x>("fluid").write<grad_u_y>("fluid");
   a.write<grad_v_x>("fluid").write<grad_v_y>("fluid");
   if (walls_) {
-    a.read<position_x>("virtual").read<position_y>("virtual").read<normal_x>("virtual").read<normal_y>("virtual");
-    a.read<wall_spacing>("virtual").read_resource(neighbours::fluid_virtual);
+    declare_virtual_reads(a);
   }
 }
 
@@ -57,8 +56,7 @@ void gradients::run(engine::step_context& ctx) {
   virtual_view vv;
   if (walls_) {
     fv = &ctx.read_resource<engine::neighbour_list>(neighbours::fluid_virtual);
-    vv = {ctx.read<position_x>("virtual"), ctx.read<position_y>("virtual"), ctx.read<normal_x>("virtual"),
-          ctx.read<normal_y>("virtual"), ctx.read<wall_spacing>("virtual")};
+    vv = read_virtual(ctx);
   }
   const int dim = st.dim;
   const real image_factor = 2 * st.h_over_dx;

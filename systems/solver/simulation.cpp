@@ -15,6 +15,7 @@
 #include "engine/neighbour_list.hpp"
 #include "components/particle.hpp"
 #include "components/shallow_water.hpp"
+#include "engine/binary_io.hpp"
 #include "engine/error.hpp"
 #include "systems/bed_interpolation/bed_interpolation.hpp"
 #include "systems/cell_sort/cell_sort.hpp"
@@ -304,24 +305,19 @@ namespace {
 constexpr char checkpoint_magic[8] = {'S', 'W', 'S', 'P', 'H', 'C', 'K', '1'};
 template <class T>
 void put(std::ostream& os, const T& v) {
-  os.write(reinterpret_cast<const char*>(&v), sizeof(T));
+  engine::put_binary(os, v);
 }
 template <class T>
 T take(std::istream& is) {
-  T v{};
-  is.read(reinterpret_cast<char*>(&v), sizeof(T));
-  return v;
+  return engine::take_binary<T>(is);
 }
-void put_string(std::ostream& os, const std::string& s) {
-  put<std::uint64_t>(os, s.size());
-  os.write(s.data(), static_cast<std::streamsize>(s.size()));
-}
+void put_string(std::ostream& os, const std::string& s) { engine::put_binary_string(os, s); }
 std::string take_string(std::istream& is, const std::string& path) {
-  const auto n = take<std::uint64_t>(is);
-  if (!is || n > (std::uint64_t(1) << 30)) throw engine::input_error("checkpoint '" + path + "' is corrupt");
-  std::string s(n, '\0');
-  is.read(s.data(), static_cast<std::streamsize>(n));
-  return s;
+  try {
+    return engine::take_binary_string(is, "checkpoint '" + path + "'");
+  } catch (const engine::lookup_error& e) {
+    throw engine::input_error(e.what());
+  }
 }
 /// Reads the header; leaves `is` at the state.
 case_config read_header(std::istream& is, const std::string& path) {

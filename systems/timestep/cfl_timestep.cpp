@@ -25,8 +25,7 @@ void cfl_timestep::declare(engine::access& a) const {
   a.read<position_x>("fluid").read<position_y>("fluid").read<reference_smoothing_length>("fluid");
   a.read<engine::particle_id>("fluid").read_resource(settings_resource).write_resource("clock");
   if (walls_) {
-    a.read<position_x>("virtual").read<position_y>("virtual").read<normal_x>("virtual").read<normal_y>("virtual");
-    a.read<wall_spacing>("virtual").read_resource(neighbours::fluid_virtual);
+    declare_virtual_reads(a);
   }
 }
 
@@ -45,8 +44,7 @@ void cfl_timestep::run(engine::step_context& ctx) {
   virtual_view vv;
   if (walls_) {
     fv = &ctx.read_resource<engine::neighbour_list>(neighbours::fluid_virtual);
-    vv = {ctx.read<position_x>("virtual"), ctx.read<position_y>("virtual"), ctx.read<normal_x>("virtual"),
-          ctx.read<normal_y>("virtual"), ctx.read<wall_spacing>("virtual")};
+    vv = read_virtual(ctx);
   }
   double dt = st.dt_max;
   if (!st.fixed_step) {

@@ -1,0 +1,24 @@
+/// \file virtual_images.cpp
+/// Access helpers shared by the systems that see walls.
+
+#include "systems/boundaries/virtual_images.hpp"
+
+#include "components/neighbours.hpp"
+#include "components/particle.hpp"
+#include "components/shallow_water.hpp"
+
+namespace swsph::systems {
+
+using namespace components;
+
+void declare_virtual_reads(engine::access& a) {
+  a.read<position_x>("virtual").read<position_y>("virtual").read<normal_x>("virtual").read<normal_y>("virtual");
+  a.read<wall_spacing>("virtual").read_resource(neighbours::fluid_virtual);
+}
+
+virtual_view read_virtual(engine::step_context& ctx) {
+  return {ctx.read<position_x>("virtual"), ctx.read<position_y>("virtual"), ctx.read<normal_x>("virtual"),
+          ctx.read<normal_y>("virtual"), ctx.read<wall_spacing>("virtual")};
+}
+
+}  // namespace swsph::systems
