@@ -13,6 +13,7 @@
 #include <algorithm>
 #include <chrono>
 #include <csignal>
+#include <unistd.h>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -195,6 +196,25 @@ int cmd_run(run_options ro, const common_options& o) {
   std::uint64_t particle_steps = 0;
   int exit_code = 0;
   std::size_t output_index = 0;
+  // On a terminal, one line updated in place a few times a second; otherwise the per-output log lines.
+  const bool tty = !ro.quiet && isatty(fileno(stderr));
+  auto last_draw = t0;
+  bool drawn = false;
+  const std::uint64_t step0 = sim.world().clock().step;
+  if (tty)
+    sim.set_step_callback([&] {
+      const auto now = std::chrono::steady_clock::now();
+      if (std::chrono::duration<double>(now - last_draw).count() < 0.25) return;
+      last_draw = now;
+      const auto& c = sim.world().clock();
+      const double el = std::chrono::duration<double>(now - t0).count();
+      const double done = (c.time - t_start) / std::max(1e-300, cfg.t_end - t_start);
+      std::fprintf(stderr, "\r  t = %.4g / %.4g s  dt %.3g s  %zu particles  %.3g steps/s  ETA %.0f s   ", c.time,
+                   cfg.t_end, c.dt, sim.fluid_count(),
+                   el > 0 ? static_cast<double>(c.step - step0) / el : 0.0,
+                   done > 0 ? el * (1 - done) / done : 0.0);
+      drawn = true;
+    });
   try {
     for (std::size_t k = 0; k < stops.size(); ++k) {
       if (stops[k] <= t_start + 1e-9 * std::max(1.0, cfg.t_end)) continue;
@@ -213,6 +233,10 @@ int cmd_run(run_options ro, const common_options& o) {
         break;
       }
       const bool last = k + 1 == stops.size();
+      if (drawn) {
+        std::fprintf(stderr, "\r%100s\r", "");
+        drawn = false;
+      }
       if (is_output(stops[k])) {
         ++output_index;
         metrics.observe(sim, stops[k], last);

@@ -654,6 +654,30 @@ case_config load_case_text(const std::string& source, const std::string& path,
       c.gauges.push_back(gc);
     }
   }
+  if (auto* arr = table_array("probe")) {
+    for (std::size_t k = 0; k < arr->size(); ++k) {
+      table_reader t(path, "probe[" + std::to_string(k) + "]", *(*arr)[k].as_table());
+      probe_config pc;
+      pc.name = t.text("name").value_or("");
+      if (pc.name.empty() || pc.name.find_first_not_of("abcdefghijklmnopqrstuvwxyz0123456789_") != std::string::npos)
+        t.fail("name", "a snake_case name (a-z, 0-9, _)");
+      if (two_d) {
+        std::tie(pc.x0, pc.y0) = read_point(t, "start");
+        std::tie(pc.x1, pc.y1) = read_point(t, "end");
+      } else {
+        pc.x0 = t.required_number("start", "the start x in m");
+        pc.x1 = t.required_number("end", "the end x in m");
+      }
+      pc.points = read_count(t, "points", 0, 2);
+      if (pc.points < 2) t.fail("points", "an integer >= 2 (the key is missing)");
+      if (pc.points > 100000) t.fail("points", "at most 100000 points");
+      t.finish();
+      for (std::size_t h = 0; h < c.probes.size(); ++h)
+        if (c.probes[h].name == pc.name)
+          throw input_error(path + ": key 'probe[" + std::to_string(k) + "].name': '" + pc.name + "' is used twice");
+      c.probes.push_back(pc);
+    }
+  }
   if (c.reference.type == "gauges" && c.gauges.empty())
     throw input_error(path + ": [reference] type = \"gauges\" needs [[gauge]] tables");
   // Consistency checks across tables.

@@ -32,6 +32,8 @@
 ///                area_ratio (default the table's)
 ///   [[gauge]]    name, x, y (2-D), measured (column in the reference file, default "<name>_m"): depth /
 ///                surface / velocity series written to gauges.csv at every output
+///   [[probe]]    name, start = [x, y] (1-D: x), end, points (>= 2): a line of points written to
+///                probe_<name>.csv (time, s, x, y, depth, surface, u, v) at every output
 ///   [output]     vtu (true), vtu_times (default every output), columns (fluid columns to write; [] = all),
 ///                walls (false: also write the virtual particles once), raster_cell (m, 2-D; 0 = none:
 ///                depth/speed at each VTU time and max depth/speed over all outputs as ESRI .asc)
@@ -120,6 +122,13 @@ struct output_config {
   double raster_cell = 0;           ///< 2-D: ESRI ASCII rasters with this cell (0: none)
 };
 
+/// A probe line: depth, surface and velocity at evenly spaced points between two ends, at every output.
+struct probe_config {
+  std::string name;                     ///< snake_case name (file probe_<name>.csv)
+  double x0 = 0, y0 = 0, x1 = 0, y1 = 0;  ///< end points
+  int points = 0;                       ///< number of points (>= 2)
+};
+
 /// A parsed, validated case.
 struct case_config {
   std::string path;         ///< file it came from
@@ -157,6 +166,7 @@ struct case_config {
   splitting_config splitting;           ///< particle splitting
   std::vector<gauge_config> gauges;     ///< point gauges
   output_config output;                 ///< field output
+  std::vector<probe_config> probes;     ///< probe lines
 };
 
 /// Reads and validates `path` with `overrides` ("table.key=value"); throws engine::input_error.

@@ -451,6 +451,7 @@ void simulation::advance_to(double t) {
       return;
     }
     step(t);
+    if (on_step_) on_step_();
   }
   clock.time = std::max(clock.time, t);  // remove round-off so output times read exactly
 }

@@ -10,6 +10,7 @@
 /// replaces ρ_w d by the SPH sum and sets h, α, L and the gradients.
 
 #include <csignal>
+#include <functional>
 #include <memory>
 #include <string>
 
@@ -41,6 +42,8 @@ class simulation {
   void advance_to(double t);
   /// Flag polled between steps (e.g. set by SIGINT); nullptr = none.
   void set_interrupt(const volatile std::sig_atomic_t* flag) { interrupt_ = flag; }
+  /// Called after every step of advance_to (progress display); empty = none.
+  void set_step_callback(std::function<void()> f) { on_step_ = std::move(f); }
   /// Whether the last advance_to stopped on the interrupt flag.
   bool interrupted() const { return interrupted_; }
 
@@ -97,6 +100,7 @@ class simulation {
   engine::profiler profiler_;
   const volatile std::sig_atomic_t* interrupt_ = nullptr;
   bool interrupted_ = false;
+  std::function<void()> on_step_;
 };
 
 }  // namespace swsph::systems

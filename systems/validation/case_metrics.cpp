@@ -55,6 +55,7 @@ void case_metrics::observe(simulation& sim, double t, bool final) {
   if (type == "lake_at_rest" && t > 0) lake_at_rest(sim, t, final);
   if (type == "thacker") thacker(sim, t, final);
   if (!case_.gauges.empty()) gauges(sim, t, final);
+  if (!case_.probes.empty() && !out_dir_.empty()) probes(sim, t);
   if (!case_.walls.empty()) {
     const auto& c = sim.profiler().counters();
     auto it = c.find("wall_crossings");
@@ -71,6 +72,27 @@ void case_metrics::observe(simulation& sim, double t, bool final) {
       for (const auto& [tt, n] : counts_) csv << tt << "," << n << "\n";
     }
   }
+}
+
+void case_metrics::probes(simulation& sim, double t) {
+  for (const auto& p : case_.probes) {
+    const std::string path = csv_path("probe_" + p.name + ".csv");
+    const bool fresh = !probes_started_;
+    std::ofstream csv(path, fresh ? std::ios::trunc : std::ios::app);
+    if (!csv) throw engine::input_error("cannot write '" + path + "'");
+    if (fresh) csv << "time,s,x,y,depth,surface,u,v\n";
+    const double len = std::hypot(p.x1 - p.x0, p.y1 - p.y0);
+    for (int k = 0; k < p.points; ++k) {
+      const double f = static_cast<double>(k) / (p.points - 1);
+      const double x = p.x0 + f * (p.x1 - p.x0), y = p.y0 + f * (p.y1 - p.y0);
+      double d = 0, u = 0, v = 0;
+      const bool wet = interpolate_at(sim, x, y, d, u, v);
+      const double b = (case_.bed && case_.bed->profile != "file") ? bed_profile(*case_.bed, x, y) : 0.0;
+      csv << t << "," << f * len << "," << x << "," << y << "," << (wet ? d : 0.0) << "," << (wet ? b + d : b) << ","
+          << (wet ? u : 0.0) << "," << (wet ? v : 0.0) << "\n";
+    }
+  }
+  probes_started_ = true;
 }
 
 void case_metrics::gauges(simulation& sim, double t, bool final) {

@@ -17,6 +17,7 @@
 ///  - lake_at_rest: max_surface_deviation, max_speed (max over outputs), max_surface_deviation_final,
 ///    max_speed_final, surface_deviation_growth (max over the second half of the outputs / first half);
 ///    CSV rest_series.csv;
+///  - with [[probe]]s: probe_<name>.csv (time, s, x, y, depth, surface, u, v at every output);
 ///  - with [[gauge]]s: gauges.csv (time, then <name>_depth, <name>_surface, <name>_u, <name>_v per gauge), the
 ///    Shepard-interpolated values at each output; with [splitting]: splits_total and particle_count.csv;
 ///  - gauges (measured series): per gauge <name>_nmae (mean |c − e| over the measured samples in the run's
@@ -52,6 +53,7 @@ class case_metrics {
   void lake_at_rest(simulation& sim, double t, bool final);
   void thacker(simulation& sim, double t, bool final);
   void gauges(simulation& sim, double t, bool final);
+  void probes(simulation& sim, double t);
   void compare_gauges();
   std::string csv_path(const std::string& name) const;
 
@@ -59,6 +61,7 @@ class case_metrics {
   std::string out_dir_;
   double mass0_ = 0;
   bool started_ = false;
+  bool probes_started_ = false;
   std::map<std::string, double> values_;
   std::vector<std::vector<double>> series_;  // per-output rows of the series metrics
   std::vector<std::vector<double>> gauge_rows_;  // time, then depth/surface/u/v per gauge
