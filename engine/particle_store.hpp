@@ -47,7 +47,7 @@ class column_base {
   virtual void read(std::istream& is, std::size_t n) = 0;
 };
 
-/// Typed column with a scratch buffer reused by permute (no allocation once warm).
+/// Typed column (permuted in place).
 template <class T>
 class column final : public column_base {
  public:
@@ -61,9 +61,24 @@ class column final : public column_base {
     values_.push_back(v);
   }
   void permute(std::span<const std::uint32_t> order) override {
-    scratch_.resize(values_.size());
-    for (std::size_t k = 0; k < order.size(); ++k) scratch_[k] = values_[order[k]];
-    values_.swap(scratch_);
+    // In place, following the permutation's cycles (no second copy of the column: memory per particle is
+    // what the benchmark's bytes-per-particle figure counts).
+    std::vector<bool> done(values_.size(), false);
+    for (std::size_t start = 0; start < order.size(); ++start) {
+      if (done[start]) continue;
+      T first = values_[start];
+      std::size_t j = start;
+      for (;;) {
+        done[j] = true;
+        const std::size_t next = order[j];
+        if (next == start) {
+          values_[j] = first;
+          break;
+        }
+        values_[j] = values_[next];
+        j = next;
+      }
+    }
   }
   void compact(std::span<const std::uint8_t> keep) override {
     std::size_t w = 0;
@@ -71,7 +86,7 @@ class column final : public column_base {
       if (keep[r]) values_[w++] = values_[r];
     values_.resize(w);
   }
-  std::size_t bytes() const override { return (values_.capacity() + scratch_.capacity()) * sizeof(T); }
+  std::size_t bytes() const override { return values_.capacity() * sizeof(T); }
   std::size_t element_size() const override { return sizeof(T); }
   void write(std::ostream& os) const override {
     os.write(reinterpret_cast<const char*>(values_.data()), static_cast<std::streamsize>(values_.size() * sizeof(T)));
@@ -95,7 +110,6 @@ class column final : public column_base {
   }
   std::string name_;
   std::vector<T> values_;
-  std::vector<T> scratch_;
 };
 
 /// Stable id of a particle, kept through reorder, erase and splitting (HOOMD's tag).

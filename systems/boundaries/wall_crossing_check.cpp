@@ -5,6 +5,8 @@
 
 #include "components/particle.hpp"
 #include "components/shallow_water.hpp"
+#include <spdlog/spdlog.h>
+
 #include "engine/step_context.hpp"
 
 namespace swsph::systems {
@@ -13,7 +15,7 @@ using namespace components;
 
 void wall_crossing_check::declare(engine::access& a) const {
   a.read<position_x>("fluid").read<position_y>("fluid").read<half_velocity_x>("fluid");
-  a.read<half_velocity_y>("fluid").read_resource(wall_segments_resource);
+  a.read<half_velocity_y>("fluid").read<engine::particle_id>("fluid").read_resource(wall_segments_resource);
 }
 
 void wall_crossing_check::run(engine::step_context& ctx) {
@@ -26,9 +28,7 @@ void wall_crossing_check::run(engine::step_context& ctx) {
   auto cross = [](double ax, double ay, double bx, double by, double cx, double cy) {
     return (bx - ax) * (cy - ay) - (by - ay) * (cx - ax);
   };
-  const std::size_t n = engine::parallel_reduce(
-      ctx.par(), x.size(), std::size_t(0),
-      [&](std::size_t i) -> std::size_t {
+  auto crossed = [&](std::size_t i) -> std::size_t {
         const double px = x[i] - dt * hu[i], py = y[i] - dt * hv[i], qx = x[i], qy = y[i];
         for (const auto& w : walls) {
           if (w.x0 == w.x1 && w.y0 == w.y1) {  // 1-D wall point
@@ -40,8 +40,18 @@ void wall_crossing_check::run(engine::step_context& ctx) {
           if (((d1 > 0 && d2 < 0) || (d1 < 0 && d2 > 0)) && ((d3 > 0 && d4 < 0) || (d3 < 0 && d4 > 0))) return 1;
         }
         return 0;
-      },
-      [](std::size_t a, std::size_t b) { return a + b; });
+  };
+  const std::size_t n = engine::parallel_reduce(
+      ctx.par(), x.size(), std::size_t(0), crossed, [](std::size_t a, std::size_t b) { return a + b; });
+  if (n) {
+    auto id = ctx.read<engine::particle_id>("fluid");
+    for (std::size_t i = 0; i < x.size(); ++i)
+      if (crossed(i)) {
+        spdlog::warn("fluid particle id {} crossed a wall at t = {} s (step {}): from ({}, {}) to ({}, {})", id[i],
+                     ctx.clock().time, ctx.clock().step, x[i] - dt * hu[i], y[i] - dt * hv[i], x[i], y[i]);
+        break;
+      }
+  }
   ctx.report("wall_crossings", static_cast<double>(n));
 }
 

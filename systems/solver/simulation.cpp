@@ -91,7 +91,7 @@ void register_solver_systems(engine::system_registry& r) {
              s.zones.push_back(rz);
              a = b + 1;
            }
-           return std::make_unique<particle_splitting>(s);
+           return std::make_unique<particle_splitting>(s, flag(p, "walls"));
          }});
   r.add({"wall_crossing_check", "counts fluid particles whose step crossed a wall (must stay 0)", "builtin",
          [](const engine::parameters&) { return std::make_unique<wall_crossing_check>(); }});

@@ -10,6 +10,7 @@
 #include "components/shallow_water.hpp"
 #include "engine/step_context.hpp"
 #include "engine/world.hpp"
+#include "systems/boundaries/wall_crossing_check.hpp"
 #include "systems/solver/solver_settings.hpp"
 
 namespace swsph::systems {
@@ -18,7 +19,28 @@ using namespace components;
 
 void particle_splitting::declare(engine::access& a) const {
   a.structural("fluid").read_resource(settings_resource).write_resource(split_families_resource);
+  if (walls_) a.read_resource(wall_segments_resource);
 }
+
+namespace {
+/// Whether the segment p -> q crosses any wall segment (proper intersection).
+bool crosses_wall(const std::vector<wall_line>& walls, double px, double py, double qx, double qy) {
+  auto cross = [](double ax, double ay, double bx, double by, double cx, double cy) {
+    return (bx - ax) * (cy - ay) - (by - ay) * (cx - ax);
+  };
+  for (const auto& w : walls) {
+    if (w.x0 == w.x1 && w.y0 == w.y1) {
+      if ((px - w.x0) * (qx - w.x0) <= 0) return true;
+      continue;
+    }
+    const double d1 = cross(w.x0, w.y0, w.x1, w.y1, px, py), d2 = cross(w.x0, w.y0, w.x1, w.y1, qx, qy);
+    const double d3 = cross(px, py, qx, qy, w.x0, w.y0), d4 = cross(px, py, qx, qy, w.x1, w.y1);
+    if (((d1 >= 0 && d2 <= 0) || (d1 <= 0 && d2 >= 0)) && ((d3 >= 0 && d4 <= 0) || (d3 <= 0 && d4 >= 0)))
+      return true;
+  }
+  return false;
+}
+}  // namespace
 
 void particle_splitting::attach(engine::world& w) {
   if (!w.has(split_families_resource)) w.emplace<std::vector<split_family>>(split_families_resource);
@@ -42,7 +64,28 @@ void particle_splitting::run(engine::step_context& ctx) {
         }
     }
   }
+  const std::vector<wall_line>* walls =
+      walls_ ? &ctx.read_resource<std::vector<wall_line>>(wall_segments_resource) : nullptr;
+  std::size_t skipped = 0;
   for (const auto i : candidates_) {
+    if (walls) {
+      // A daughter must not be placed on the other side of a wall (a thin dam wall is thinner than the
+      // hexagon near its corners): such a particle is left unsplit.
+      const real xP0 = f.get<position_x>()[i], yP0 = f.get<position_y>()[i];
+      const double reach0 = settings_.eta * f.get<smoothing_length>()[i];
+      const real u0 = f.get<velocity_x>()[i], v0 = f.get<velocity_y>()[i];
+      const double th0 = (std::abs(u0) > 1e-3 || std::abs(v0) > 1e-3) ? std::atan2(v0, u0) : 0.0;
+      bool blocked = false;
+      for (int k = 0; k < 6 && !blocked; ++k) {
+        const double th = th0 + k * std::numbers::pi / 3;
+        // Test a little beyond the daughter (its own support must not straddle the wall either).
+        blocked = crosses_wall(*walls, xP0, yP0, xP0 + 1.5 * reach0 * std::cos(th), yP0 + 1.5 * reach0 * std::sin(th));
+      }
+      if (blocked) {
+        ++skipped;
+        continue;
+      }
+    }
     split_family fam;
     const real mP = f.get<mass>()[i];
     const real hP = f.get<smoothing_length>()[i];
@@ -75,8 +118,9 @@ void particle_splitting::run(engine::step_context& ctx) {
     f.get<reference_smoothing_length>()[i] = as * h0P;
     families.push_back(std::move(fam));
   }
-  total_ += candidates_.size();
-  ctx.report("splits", static_cast<double>(candidates_.size()));
+  total_ += candidates_.size() - skipped;
+  ctx.report("splits", static_cast<double>(candidates_.size() - skipped));
+  if (skipped) ctx.report("splits_skipped_near_wall", static_cast<double>(skipped));
 }
 
 void particle_splitting::save_state(std::ostream& os) const {

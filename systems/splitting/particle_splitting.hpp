@@ -19,7 +19,9 @@
 /// Reads: fluid/depth, density, mass, particle_id; writes fluid/velocity_x, velocity_y, half_velocity_x,
 /// half_velocity_y and resource splitting/families (cleared).
 ///
-/// Choices (scheme.md §17, §21.10): the published mass fractions sum to 1 − 5.08e-7; the remainder is given
+/// Choices (scheme.md §17, §21.10): a candidate whose hexagon (1.5 ε h_P around it) would cross a wall is
+/// not split (reported as splits_skipped_near_wall): at the convex corners of a thin dam daughters were
+/// otherwise created inside the wall and leaked (seen on dbdb at 0.010 m); the published mass fractions sum to 1 − 5.08e-7; the remainder is given
 /// to the centre daughter so every split conserves mass to round-off. Every daughter's reference mass is
 /// set consistently (vertex m_P, centre keeps its own, as in the code — it only scales image masses).
 /// The density of the daughters is re-solved in the same step by depth_newton; with newton_every > 1 a split
@@ -65,8 +67,9 @@ inline constexpr const char* split_families_resource = "splitting/families";
 /// The splitting system (structural).
 class particle_splitting final : public engine::system {
  public:
-  /// Splits with `settings`.
-  explicit particle_splitting(splitting_settings settings) : settings_(std::move(settings)) {}
+  /// Splits with `settings`; with `walls`, particles whose daughters would lie across a wall are not split.
+  explicit particle_splitting(splitting_settings settings, bool walls = false)
+      : settings_(std::move(settings)), walls_(walls) {}
   std::string name() const override { return "particle_splitting"; }
   engine::phase phase() const override { return engine::phase::topology; }
   engine::timing_group group() const override { return engine::timing_group::acceleration; }
@@ -82,6 +85,7 @@ class particle_splitting final : public engine::system {
 
  private:
   splitting_settings settings_;
+  bool walls_ = false;
   std::uint64_t total_ = 0;
   std::vector<std::uint32_t> candidates_;
 };
