@@ -8,7 +8,7 @@ usage: tools/plot_case.py OUT_DIR [--measured FILE] [--particles N]
                                           or <name>_m)
   particles_*.csv  -> particles_*.png    (depth map of the particles; --particles N picks one, default last)
   particle_count.csv -> particle_count.png
-  rest_series.csv, centre_series.csv -> their time series
+  rest_series.csv, centre_series.csv, mass_balance.csv -> their time series
 Needs Debian's python3-matplotlib and python3-numpy (run with /usr/bin/python3).
 """
 import glob
@@ -124,6 +124,7 @@ def main(argv):
     series(out, "particle_count.csv", ["particles"], "fluid particles")
     series(out, "rest_series.csv", ["max_surface_deviation", "max_speed"], "max |eta - eta0| [m], max |u| [m/s]")
     series(out, "centre_series.csv", ["centre_depth", "exact_centre_depth"], "centre depth [m]")
+    series(out, "mass_balance.csv", ["relative_drift"], "relative mass drift")
     return 0
 
 

@@ -16,8 +16,9 @@ using namespace components;
 
 field_output::field_output(const case_config& c, std::string out_dir, simulation& sim)
     : case_(c), dir_(std::move(out_dir)) {
-  // Unknown output columns are a case-file error, reported before the run starts.
+  // The free-surface elevation is derived (b + d); the simulation keeps a column for it that is filled here.
   auto& f = sim.world().set("fluid");
+  // Unknown output columns are a case-file error, reported before the run starts.
   for (const auto& col : case_.output.columns)
     if (!f.has(col)) {
       std::string known;
@@ -48,6 +49,12 @@ void field_output::write(simulation& sim, double t, bool final) {
                     f.get<mass>(), f.get<density>(), f.get<depth>(), f.get<velocity_x>(), f.get<velocity_y>());
   if (!due(t, final)) return;
   ++count_;
+  {
+    auto eta = f.column_data<real>("surface_elevation");
+    auto b = f.get<bed_elevation>();
+    auto d = f.get<depth>();
+    for (std::size_t i = 0; i < f.size(); ++i) eta[i] = b[i] + d[i];
+  }
   char name[64];
   if (pvd_) {
     std::snprintf(name, sizeof name, "fluid_%04zu.vtu", count_);

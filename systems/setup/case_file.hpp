@@ -116,8 +116,8 @@ struct gauge_config {
 struct output_config {
   bool vtu = true;                  ///< write fluid_NNNN.vtu + fluid.pvd
   std::vector<double> vtu_times;    ///< when (empty: every output stop)
-  std::vector<std::string> columns = {"particle_id", "depth", "velocity_x", "velocity_y", "bed_elevation",
-                                      "smoothing_length", "mass", "density"};  ///< fluid columns written
+  std::vector<std::string> columns = {"particle_id", "depth", "surface_elevation", "velocity_x", "velocity_y",
+                                      "bed_elevation", "smoothing_length", "mass", "density"};  ///< fluid columns
   bool walls = false;               ///< also write virtual.vtu (once)
   double raster_cell = 0;           ///< 2-D: ESRI ASCII rasters with this cell (0: none)
 };

@@ -198,6 +198,7 @@ void simulation::create_sets(std::vector<std::pair<bool, double>>* init) {
     col->add<grad_u_y>();
     col->add<grad_v_x>();
     col->add<grad_v_y>();
+    col->add_column<real>("surface_elevation");  // b + d, filled by the field output
   }
   {
     auto hs = fluid.get<search_smoothing_length>();
