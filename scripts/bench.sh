@@ -5,7 +5,7 @@
 #   scripts/bench.sh [OUT_DIR] [STEPS]     (default out/bench, 50 steps)
 set -euo pipefail
 cd "$(dirname "$0")/.."
-exe=build/apps/swsph/swsph
+exe=build/apps/swsph
 out=${1:-out/bench}
 steps=${2:-50}
 [ -x "$exe" ] || bash scripts/setup.sh

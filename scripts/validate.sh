@@ -6,7 +6,7 @@
 # 0.005/0.002: hours). Writes OUT_DIR/<case>/ (outputs + PNGs) and OUT_DIR/validation/summary.md.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-exe=build/apps/swsph/swsph
+exe=build/apps/swsph
 out=${1:-out/validate}
 all=${2:-}
 [ -x "$exe" ] || bash scripts/setup.sh

@@ -1,10 +1,10 @@
 #!/usr/bin/env bash
 # Reproduces the seed's Table 1 (three stabilisers), the seven-kernel comparison of its Figure 1 and its
 # Table 2 (wet dam break) with the bundled 1-D cases, and prints them as markdown tables.
-#   scripts/validation_1d.sh [OUT_DIR]    (default out/validation_1d; needs a built build/apps/swsph/swsph)
+#   scripts/validation_1d.sh [OUT_DIR]    (default out/validation_1d; needs a built build/apps/swsph)
 set -euo pipefail
 cd "$(dirname "$0")/.."
-exe=build/apps/swsph/swsph
+exe=build/apps/swsph
 out=${1:-out/validation_1d}
 [ -x "$exe" ] || bash scripts/setup.sh
 mkdir -p "$out"
