@@ -21,6 +21,31 @@ std::size_t lattice_count(double length, double spacing) {
   return static_cast<std::size_t>(std::floor(length / spacing * (1 + 1e-12))) + 1;
 }
 
+namespace {
+/// The generator lattice of a rectangle (scheme.md §4): N = floor(L/Δ) + 1 per axis, cell-centred points.
+struct lattice {
+  std::size_t nx, ny;
+  double x0, y0, dx, dy;
+  lattice(double x_min, double x_max, double y_min, double y_max, double spacing, bool two_d)
+      : nx(lattice_count(x_max - x_min, spacing)),
+        ny(two_d ? lattice_count(y_max - y_min, spacing) : 1),
+        x0(x_min),
+        y0(y_min),
+        dx((x_max - x_min) / static_cast<double>(nx)),
+        dy(two_d ? (y_max - y_min) / static_cast<double>(ny) : 0.0) {}
+  /// Points in append order (row by row): f(k, x, y) with k from 0.
+  template <class F>
+  void for_each(F&& f) const {
+    for (std::size_t j = 0; j < ny; ++j)
+      for (std::size_t i = 0; i < nx; ++i)
+        f(j * nx + i, x0 + (static_cast<double>(i) + 0.5) * dx, y0 + (static_cast<double>(j) + 0.5) * dy);
+  }
+  /// Smoothing length c·(Δx + Δy)/2 (c·Δx in 1-D) and cell area Δx·Δy (Δx in 1-D).
+  double h(double c) const { return dy > 0 ? c * 0.5 * (dx + dy) : c * dx; }
+  double area() const { return dy > 0 ? dx * dy : dx; }
+};
+}  // namespace
+
 void generate_fluid(const case_config& c, engine::particle_store& fluid,
                     std::vector<std::pair<bool, double>>* surface_or_depth) {
   fluid.add<position_x>();
@@ -34,28 +59,23 @@ void generate_fluid(const case_config& c, engine::particle_store& fluid,
   fluid.add<area>();
   for (const auto& b : c.fluid) {
     const bool two_d = c.dimension == 2;
-    const std::size_t nx = lattice_count(b.x_max - b.x_min, b.spacing);
-    const std::size_t ny = two_d ? lattice_count(b.y_max - b.y_min, b.spacing) : 1;
-    const double dx = (b.x_max - b.x_min) / static_cast<double>(nx);
-    const double dy = two_d ? (b.y_max - b.y_min) / static_cast<double>(ny) : 0.0;
-    const double h = two_d ? c.h_over_dx * 0.5 * (dx + dy) : c.h_over_dx * dx;
-    const std::size_t first = fluid.append(nx * ny);
+    const lattice lat(b.x_min, b.x_max, b.y_min, b.y_max, b.spacing, two_d);
+    const double h = lat.h(c.h_over_dx);
+    const std::size_t first = fluid.append(lat.nx * lat.ny);
     auto x = fluid.get<position_x>(), y = fluid.get<position_y>();
     auto u = fluid.get<velocity_x>(), v = fluid.get<velocity_y>();
     auto hu = fluid.get<half_velocity_x>(), hv = fluid.get<half_velocity_y>();
     auto hh = fluid.get<smoothing_length>(), h0 = fluid.get<reference_smoothing_length>();
     auto A = fluid.get<area>();
-    for (std::size_t j = 0; j < ny; ++j)
-      for (std::size_t i = 0; i < nx; ++i) {
-        const std::size_t k = first + j * nx + i;
-        const double px = b.x_min + (static_cast<double>(i) + 0.5) * dx;
-        const double py = two_d ? b.y_min + (static_cast<double>(j) + 0.5) * dy : 0.0;
+    lat.for_each([&](std::size_t m, double px, double py) {
+        const std::size_t k = first + m;
+        if (!two_d) py = 0;
         x[k] = static_cast<real>(px);
         y[k] = static_cast<real>(py);
         u[k] = hu[k] = static_cast<real>(b.u);
         v[k] = hv[k] = static_cast<real>(b.v);
         hh[k] = h0[k] = static_cast<real>(h);
-        A[k] = static_cast<real>(two_d ? dx * dy : dx);
+        A[k] = static_cast<real>(lat.area());
         if (surface_or_depth) {
           if (b.depth) {
             surface_or_depth->emplace_back(false, *b.depth);
@@ -71,7 +91,7 @@ void generate_fluid(const case_config& c, engine::particle_store& fluid,
             surface_or_depth->emplace_back(true, eta);
           }
         }
-      }
+      });
   }
 }
 
@@ -130,26 +150,21 @@ void generate_bed(const case_config& c, engine::particle_store& bed) {
     return;
   }
   const bool two_d = c.dimension == 2;
-  const std::size_t nx = lattice_count(b.x_max - b.x_min, b.spacing);
-  const std::size_t ny = two_d ? lattice_count(b.y_max - b.y_min, b.spacing) : 1;
-  const double dx = (b.x_max - b.x_min) / static_cast<double>(nx);
-  const double dy = two_d ? (b.y_max - b.y_min) / static_cast<double>(ny) : 0.0;
-  const std::size_t first = bed.append(nx * ny);
+  const lattice lat(b.x_min, b.x_max, b.y_min, b.y_max, b.spacing, two_d);
+  const std::size_t first = bed.append(lat.nx * lat.ny);
   auto x = bed.get<position_x>(), y = bed.get<position_y>();
   auto e = bed.get<bed_elevation>(), n = bed.get<manning>(), h = bed.get<smoothing_length>();
   auto V = bed.get<area>();
-  for (std::size_t j = 0; j < ny; ++j)
-    for (std::size_t i = 0; i < nx; ++i) {
-      const std::size_t k = first + j * nx + i;
-      const double px = b.x_min + (static_cast<double>(i) + 0.5) * dx;
-      const double py = two_d ? b.y_min + (static_cast<double>(j) + 0.5) * dy : 0.0;
-      x[k] = static_cast<real>(px);
-      y[k] = static_cast<real>(py);
-      e[k] = static_cast<real>(bed_profile(b, px, py));
-      n[k] = static_cast<real>(b.manning);
-      h[k] = static_cast<real>(two_d ? b.h_over_dx * 0.5 * (dx + dy) : b.h_over_dx * dx);
-      V[k] = static_cast<real>(two_d ? dx * dy : dx);
-    }
+  lat.for_each([&](std::size_t m, double px, double py) {
+    const std::size_t k = first + m;
+    if (!two_d) py = 0;
+    x[k] = static_cast<real>(px);
+    y[k] = static_cast<real>(py);
+    e[k] = static_cast<real>(bed_profile(b, px, py));
+    n[k] = static_cast<real>(b.manning);
+    h[k] = static_cast<real>(lat.h(b.h_over_dx));
+    V[k] = static_cast<real>(lat.area());
+  });
 }
 
 void generate_walls(const case_config& c, engine::particle_store& virt) {
