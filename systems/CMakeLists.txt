@@ -25,3 +25,4 @@ add_library(swsph_systems STATIC
   timestep/cfl_timestep.cpp
   validation/case_metrics.cpp)
 target_link_libraries(swsph_systems PUBLIC swsph_engine Eigen3::Eigen tomlplusplus::tomlplusplus spdlog::spdlog)
+add_subdirectory(plugins)

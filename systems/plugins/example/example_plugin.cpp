@@ -1,0 +1,41 @@
+/// \file example_plugin.cpp
+/// The example plug-in: Froude number per fluid particle.
+
+#include "systems/plugins/example/example_plugin.hpp"
+
+#include <cmath>
+
+#include "components/particle.hpp"
+#include "components/shallow_water.hpp"
+#include "engine/step_context.hpp"
+#include "systems/solver/solver_settings.hpp"
+
+namespace swsph::plugins::example {
+
+using namespace components;
+
+void froude_number::declare(engine::access& a) const {
+  a.read<velocity_x>("fluid").read<velocity_y>("fluid").read<depth>("fluid");
+  a.read_resource(systems::settings_resource).write_column("fluid", froude_column);
+}
+
+void froude_number::attach(engine::world& w) { w.set("fluid").add_column<real>(froude_column); }
+
+void froude_number::run(engine::step_context& ctx) {
+  const auto& st = ctx.read_resource<systems::solver_settings>(systems::settings_resource);
+  auto u = ctx.read<velocity_x>("fluid");
+  auto v = ctx.read<velocity_y>("fluid");
+  auto d = ctx.read<depth>("fluid");
+  auto fr = ctx.write_column<real>("fluid", froude_column);
+  engine::parallel_for(ctx.par(), fr.size(), [&](std::size_t i) {
+    const real c = std::sqrt(st.gravity * std::max(d[i], real(1e-12)));
+    fr[i] = std::sqrt(u[i] * u[i] + v[i] * v[i]) / c;
+  });
+}
+
+void register_plugin(engine::system_registry& r) {
+  r.add({"example_froude", "example plug-in: Froude number |u|/sqrt(g d) as column example_froude", "example",
+         [](const engine::parameters&) { return std::make_unique<froude_number>(); }});
+}
+
+}  // namespace swsph::plugins::example

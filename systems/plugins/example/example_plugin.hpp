@@ -1,0 +1,38 @@
+#pragma once
+/// \file example_plugin.hpp
+/// Copy-me plug-in template: one runtime-named column, one system, one register function. It adds the
+/// Froude number Fr = |u| / sqrt(g d) of every fluid particle as the column "example_froude".
+///
+/// To write your own: copy this folder to systems/plugins/<name>/, rename the namespace, the column and the
+/// system, add `swsph_add_plugin(<name> <name>_plugin.cpp)` in its CMakeLists.txt and `add_subdirectory`
+/// it from systems/plugins/CMakeLists.txt. No engine file changes: the column lives in the fluid store
+/// (so it is sorted, split, erased, checkpointed and written to VTU with every other column), and the system
+/// declares its accesses, so the pipeline places it by itself.
+///
+/// System `example_froude` — reads fluid/velocity_x, velocity_y, depth and solver/settings; writes the
+/// column fluid/example_froude. Phase: output (after the state of the step is final). Timing group: other.
+
+#include "engine/system.hpp"
+#include "engine/system_registry.hpp"
+#include "engine/world.hpp"
+
+namespace swsph::plugins::example {
+
+/// Name of the plug-in's column.
+inline constexpr const char* froude_column = "example_froude";
+
+/// The plug-in's system.
+class froude_number final : public engine::system {
+ public:
+  std::string name() const override { return "example_froude"; }
+  engine::phase phase() const override { return engine::phase::output; }
+  void declare(engine::access& a) const override;
+  /// Registers the column in the fluid store (the set must exist).
+  void attach(engine::world& w) override;
+  void run(engine::step_context& ctx) override;
+};
+
+/// Registers the plug-in's systems.
+void register_plugin(engine::system_registry& r);
+
+}  // namespace swsph::plugins::example
