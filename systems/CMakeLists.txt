@@ -15,6 +15,7 @@ add_library(swsph_systems STATIC
   output/atomic_file.cpp
   output/field_output.cpp
   output/raster_output.cpp
+  output/shepard_sampler.cpp
   output/vtu_writer.cpp
   setup/case_file.cpp
   setup/initial_particles.cpp

@@ -85,48 +85,26 @@ void raster_accumulator::sample(engine::parallel& par, std::span<const real> x, 
     std::fill(speed_.begin(), speed_.end(), dry);
     return;
   }
-  const real h_max = engine::parallel_reduce(
-      par, n, real(0), [&](std::size_t j) { return h[j]; }, [](real a, real b) { return std::max(a, b); });
-  if (!(h_max > 0) || !std::isfinite(h_max))
-    throw std::invalid_argument("raster_accumulator::sample: smoothing lengths must be positive and finite");
-  // Cells of side >= κ·max h: every particle reaching a node lies in the node's 3x3 stencil.
-  bins_.build(x, y, support_ * h_max, par, "raster sample");
-
+  sampler_.build(par, x, y, h, mass, density, depth, u, v, kernel_, static_cast<real>(support_), 2);
   const raster_grid g = grid_;
-  const double kappa = support_;
-  with_kernel(kernel_, [&](auto kern) {
-    par.for_range(g.ny, 1, [&](std::size_t row_begin, std::size_t row_end) {
-      for (std::size_t jr = row_begin; jr < row_end; ++jr) {
-        const double py = g.y0 + static_cast<double>(jr) * g.cell;
-        for (std::size_t ir = 0; ir < g.nx; ++ir) {
-          const double px = g.x0 + static_cast<double>(ir) * g.cell;
-          double S = 0, sd = 0, su = 0, sv = 0;
-          bins_.for_each_candidate(static_cast<real>(px), static_cast<real>(py), [&](std::uint32_t j) {
-            if (!(density[j] > 0)) return;
-            const double dx = px - static_cast<double>(x[j]), dy = py - static_cast<double>(y[j]);
-            const double radius = kappa * static_cast<double>(h[j]);
-            const double r2 = dx * dx + dy * dy;
-            if (r2 >= radius * radius) return;
-            const double w = static_cast<double>(kern.template w<2>(static_cast<real>(std::sqrt(r2)), h[j])) *
-                             static_cast<double>(mass[j]) / static_cast<double>(density[j]);
-            S += w;
-            sd += w * static_cast<double>(depth[j]);
-            su += w * static_cast<double>(u[j]);
-            sv += w * static_cast<double>(v[j]);
-          });
-          const std::size_t k = jr * g.nx + ir;
-          if (S > 0.5) {
-            depth_[k] = sd / S;
-            speed_[k] = std::hypot(su / S, sv / S);
-            max_depth_[k] = wet_max(max_depth_[k], depth_[k]);
-            max_speed_[k] = wet_max(max_speed_[k], speed_[k]);
-          } else {
-            depth_[k] = dry;
-            speed_[k] = dry;
-          }
+  par.for_range(g.ny, 1, [&](std::size_t row_begin, std::size_t row_end) {
+    for (std::size_t jr = row_begin; jr < row_end; ++jr) {
+      const double py = g.y0 + static_cast<double>(jr) * g.cell;
+      for (std::size_t ir = 0; ir < g.nx; ++ir) {
+        const double px = g.x0 + static_cast<double>(ir) * g.cell;
+        const auto sm = sampler_.at(px, py);
+        const std::size_t k = jr * g.nx + ir;
+        if (sm.weight > 0.5) {
+          depth_[k] = sm.depth / sm.weight;
+          speed_[k] = std::hypot(sm.u / sm.weight, sm.v / sm.weight);
+          max_depth_[k] = wet_max(max_depth_[k], depth_[k]);
+          max_speed_[k] = wet_max(max_speed_[k], speed_[k]);
+        } else {
+          depth_[k] = dry;
+          speed_[k] = dry;
         }
       }
-    });
+    }
   });
 }
 

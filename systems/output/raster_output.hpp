@@ -1,7 +1,7 @@
 #pragma once
 /// \file raster_output.hpp
 /// Gridded output of the fluid state: Shepard SPH interpolation (scatter form, kernel h_j, weights
-/// V_j W(r, h_j) with V_j = m_j/ρ_j, as systems::interpolate_at) of depth and speed at the nodes of a square
+/// V_j W(r, h_j) with V_j = m_j/ρ_j, through systems::shepard_sampler) of depth and speed at the nodes of a square
 /// raster, the running maxima over all samples (flood-hazard maps), and ESRI ASCII grid files (.asc).
 ///
 /// A node whose Shepard sum Σ V_j W is ≤ 0.5 (less than half covered by particles) is dry and reads NODATA
@@ -12,7 +12,7 @@
 #include <string>
 #include <vector>
 
-#include "engine/cell_grid.hpp"
+#include "systems/output/shepard_sampler.hpp"
 #include "engine/parallel.hpp"
 #include "engine/real.hpp"
 #include "systems/kernels/kernels.hpp"
@@ -82,7 +82,7 @@ class raster_accumulator {
   real support_;
   std::size_t samples_ = 0;
   std::vector<double> depth_, speed_, max_depth_, max_speed_;
-  engine::cell_grid bins_;  // particle binning, reused between samples
+  shepard_sampler sampler_;  // particle binning, reused between samples
 };
 
 }  // namespace swsph::systems

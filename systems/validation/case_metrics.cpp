@@ -51,6 +51,14 @@ void case_metrics::observe(simulation& sim, double t, bool final) {
   values_["mass_relative_drift"] = std::max(values_["mass_relative_drift"], drift);
   values_["particles_final"] = static_cast<double>(sim.fluid_count());
   const auto& type = case_.reference.type;
+  if (type == "thacker" || !case_.gauges.empty() || !case_.probes.empty()) {
+    // One binning of the fluid per observation serves every point sampled below.
+    auto& f = sim.world().set("fluid");
+    const auto& st = sim.settings();
+    sampler_.build(sim.scheduler().par(), f.get<position_x>(), f.get<position_y>(), f.get<smoothing_length>(),
+                   f.get<mass>(), f.get<density>(), f.get<depth>(), f.get<velocity_x>(), f.get<velocity_y>(),
+                   st.kernel, st.support, st.dim);
+  }
   if ((type == "ritter" || type == "stoker") && t > 0) dam_break(sim, t, final ? "" : "_t" + time_tag(t));
   if (type == "lake_at_rest" && t > 0) lake_at_rest(sim, t, final);
   if (type == "thacker") thacker(sim, t, final);
@@ -86,7 +94,7 @@ void case_metrics::probes(simulation& sim, double t) {
       const double f = static_cast<double>(k) / (p.points - 1);
       const double x = p.x0 + f * (p.x1 - p.x0), y = p.y0 + f * (p.y1 - p.y0);
       double d = 0, u = 0, v = 0;
-      const bool wet = interpolate_at(sim, x, y, d, u, v);
+      const bool wet = interpolate_at(sampler_, x, y, d, u, v);
       const double b = (case_.bed && case_.bed->profile != "file") ? bed_profile(*case_.bed, x, y) : 0.0;
       csv << t << "," << f * len << "," << x << "," << y << "," << (wet ? d : 0.0) << "," << (wet ? b + d : b) << ","
           << (wet ? u : 0.0) << "," << (wet ? v : 0.0) << "\n";
@@ -99,7 +107,7 @@ void case_metrics::gauges(simulation& sim, double t, bool final) {
   std::vector<double> row{t};
   for (const auto& g : case_.gauges) {
     double d = 0, u = 0, v = 0;
-    const bool wet = interpolate_at(sim, g.x, g.y, d, u, v);
+    const bool wet = interpolate_at(sampler_, g.x, g.y, d, u, v);
     double b = 0;
     if (case_.bed && case_.bed->profile != "file") b = bed_profile(*case_.bed, g.x, g.y);
     row.insert(row.end(), {wet ? d : 0.0, wet ? b + d : b, wet ? u : 0.0, wet ? v : 0.0});
@@ -281,33 +289,13 @@ void case_metrics::lake_at_rest(simulation& sim, double t, bool final) {
   }
 }
 
-bool interpolate_at(simulation& sim, double px, double py, double& depth_out, double& u_out, double& v_out) {
-  auto& f = sim.world().set("fluid");
-  auto x = f.get<position_x>();
-  auto y = f.get<position_y>();
-  auto h = f.get<smoothing_length>();
-  auto m = f.get<mass>();
-  auto rho = f.get<density>();
-  auto d = f.get<depth>();
-  auto u = f.get<velocity_x>();
-  auto v = f.get<velocity_y>();
-  const auto& st = sim.settings();
-  double S = 0, sd = 0, su = 0, sv = 0;
-  with_kernel(st.kernel, [&](auto kern) {
-    for (std::size_t j = 0; j < x.size(); ++j) {
-      const double r = std::hypot(px - x[j], py - y[j]);
-      if (r >= st.support * h[j]) continue;
-      const double w = kern.w(static_cast<real>(r), h[j], st.dim) * m[j] / rho[j];
-      S += w;
-      sd += w * d[j];
-      su += w * u[j];
-      sv += w * v[j];
-    }
-  });
-  if (!(S > 0)) return false;
-  depth_out = sd / S;
-  u_out = su / S;
-  v_out = sv / S;
+bool interpolate_at(const shepard_sampler& sampler, double px, double py, double& depth_out, double& u_out,
+                    double& v_out) {
+  const auto sm = sampler.at(px, py);
+  if (!(sm.weight > 0)) return false;
+  depth_out = sm.depth / sm.weight;
+  u_out = sm.u / sm.weight;
+  v_out = sm.v / sm.weight;
   return true;
 }
 
@@ -321,7 +309,7 @@ void case_metrics::thacker(simulation& sim, double t, bool final) {
   ex.xc = r.centre_x;
   ex.yc = r.centre_y;
   double dc = 0, uc = 0, vc = 0;
-  const bool ok = interpolate_at(sim, r.centre_x, r.centre_y, dc, uc, vc);
+  const bool ok = interpolate_at(sampler_, r.centre_x, r.centre_y, dc, uc, vc);
   double ue = 0, ve = 0;
   ex.velocity(t, ue, ve);
   const double de = ex.depth(r.centre_x, r.centre_y, t);

@@ -32,6 +32,7 @@
 #include <string>
 #include <vector>
 
+#include "systems/output/shepard_sampler.hpp"
 #include "systems/solver/simulation.hpp"
 
 namespace swsph::systems {
@@ -66,10 +67,11 @@ class case_metrics {
   std::vector<std::vector<double>> series_;  // per-output rows of the series metrics
   std::vector<std::vector<double>> gauge_rows_;  // time, then depth/surface/u/v per gauge
   std::vector<std::pair<double, std::size_t>> counts_;  // particle count per output
+  shepard_sampler sampler_;  // the fluid binned once per observation (gauges, probes, Thacker centre)
 };
 
-/// Shepard SPH interpolation of depth and velocity at a point from the fluid particles (scatter form,
-/// kernel h_j): returns false if no particle reaches the point.
-bool interpolate_at(simulation& sim, double x, double y, double& depth, double& u, double& v);
+/// Shepard SPH interpolation of depth and velocity at a point from a sampler built on the fluid particles
+/// (scatter form, kernel h_j): returns false if no particle reaches the point.
+bool interpolate_at(const shepard_sampler& sampler, double x, double y, double& depth, double& u, double& v);
 
 }  // namespace swsph::systems
