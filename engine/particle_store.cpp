@@ -27,6 +27,18 @@ std::vector<std::string> particle_store::column_names() const {
   return out;
 }
 
+merge_rule particle_store::rule_of(std::string_view name) const {
+  auto* c = const_cast<particle_store*>(this)->find(name);
+  if (!c) throw lookup_error("set '" + name_ + "' has no column '" + std::string(name) + "'");
+  return c->rule;
+}
+
+void particle_store::merge_rows(std::size_t a, std::size_t b, double wa, double wb) {
+  if (a >= size_ || b >= size_ || a == b)
+    throw lookup_error("set '" + name_ + "': cannot merge rows " + std::to_string(a) + " and " + std::to_string(b));
+  for (auto& c : columns_) c->merge_rows(a, b, wa, wb);
+}
+
 std::size_t particle_store::bytes() const {
   std::size_t b = row_of_id_.capacity() * sizeof(std::uint32_t);
   for (const auto& c : columns_) b += c->bytes();

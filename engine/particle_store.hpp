@@ -11,6 +11,7 @@
 #include <span>
 #include <string>
 #include <string_view>
+#include <type_traits>
 #include <typeindex>
 #include <vector>
 
@@ -19,10 +20,23 @@
 
 namespace swsph::engine {
 
+/// How a column combines when two particles are merged into one (particle merging, scheme.md §18).
+/// The merging system sets position, velocity, mass and smoothing length itself; every other column follows
+/// its rule, so a plug-in column merges correctly without the merging system knowing it.
+enum class merge_rule {
+  keep,           ///< the survivor's value (default; also for non-numeric columns)
+  mass_weighted,  ///< (m_a v_a + m_b v_b) / (m_a + m_b): intensive quantities (concentration, temperature)
+  sum,            ///< v_a + v_b: extensive quantities carried per particle
+};
+
 /// Type-erased column: the operations the store applies to all columns.
 class column_base {
  public:
   virtual ~column_base() = default;
+  /// Merge rule of the column.
+  merge_rule rule = merge_rule::keep;
+  /// Row a := merge of rows a and b with weights wa, wb, by `rule` (numeric scalar columns only).
+  virtual void merge_rows(std::size_t a, std::size_t b, double wa, double wb) = 0;
   /// Column label (component label or plug-in name).
   virtual const std::string& name() const = 0;
   /// Element type, for checked typed access.
@@ -88,6 +102,17 @@ class column final : public column_base {
   }
   std::size_t bytes() const override { return values_.capacity() * sizeof(T); }
   std::size_t element_size() const override { return sizeof(T); }
+  void merge_rows(std::size_t a, std::size_t b, double wa, double wb) override {
+    if constexpr (std::is_arithmetic_v<T>) {
+      if (rule == merge_rule::mass_weighted)
+        values_.at(a) = static_cast<T>((wa * static_cast<double>(values_.at(a)) +
+                                        wb * static_cast<double>(values_.at(b))) / (wa + wb));
+      else if (rule == merge_rule::sum)
+        values_.at(a) = static_cast<T>(values_.at(a) + values_.at(b));
+    } else {
+      (void)a, (void)b, (void)wa, (void)wb;
+    }
+  }
   void write(std::ostream& os) const override {
     os.write(reinterpret_cast<const char*>(values_.data()), static_cast<std::streamsize>(values_.size() * sizeof(T)));
   }
@@ -139,15 +164,17 @@ class particle_store {
   std::span<typename C::type> add() {
     return add_column<typename C::type>(std::string(C::label));
   }
-  /// Registers a runtime-named column of type T (plug-ins) and returns it.
+  /// Registers a runtime-named column of type T (plug-ins) with its merge rule and returns it.
   template <class T>
-  std::span<T> add_column(const std::string& name) {
+  std::span<T> add_column(const std::string& name, merge_rule rule = merge_rule::keep) {
     if (auto* c = find(name)) {
       if (c->type() != typeid(T))
         throw lookup_error("set '" + name_ + "': column '" + name + "' already exists with another type");
+      c->rule = rule;
       return static_cast<column<T>*>(c)->values();
     }
     auto c = std::make_unique<column<T>>(name);
+    c->rule = rule;
     c->grow(size_);
     auto& v = c->values();
     columns_.push_back(std::move(c));
@@ -174,6 +201,11 @@ class particle_store {
   }
   /// Whether a column of that label exists.
   bool has(std::string_view name) const { return const_cast<particle_store*>(this)->find(name) != nullptr; }
+  /// Merge rule of a column (lookup_error if absent).
+  merge_rule rule_of(std::string_view name) const;
+  /// Row a := the merge of rows a and b (weights wa, wb: the masses) in every column by its rule; the
+  /// caller then erases b and sets the columns it owns (position, velocity, mass, h) itself.
+  void merge_rows(std::size_t a, std::size_t b, double wa, double wb);
   /// Labels of all columns, in registration order.
   std::vector<std::string> column_names() const;
   /// Bytes held by all columns and the id map.

@@ -113,3 +113,25 @@ TEST_CASE("typed access is checked") {
   CHECK(s.has("particle_id"));
   CHECK(s.column_names().size() == 2);
 }
+
+TEST_CASE("merge_rows applies each column's merge rule") {
+  engine::particle_store s("fluid");
+  s.append(3);
+  auto c = s.add_column<real>("concentration", engine::merge_rule::mass_weighted);
+  auto n = s.add_column<real>("tracer_count", engine::merge_rule::sum);
+  auto k = s.add_column<real>("label");
+  c[0] = 1;
+  c[2] = 4;
+  n[0] = 2;
+  n[2] = 5;
+  k[0] = 7;
+  k[2] = 9;
+  s.merge_rows(0, 2, 1.0, 3.0);  // masses 1 and 3
+  CHECK(c[0] == doctest::Approx((1 * 1 + 3 * 4) / 4.0));
+  CHECK(n[0] == doctest::Approx(7));
+  CHECK(k[0] == 7);  // keep: the survivor's value
+  CHECK(s.rule_of("concentration") == engine::merge_rule::mass_weighted);
+  CHECK(s.rule_of("label") == engine::merge_rule::keep);
+  CHECK_THROWS_AS(s.merge_rows(1, 1, 1, 1), engine::lookup_error);
+  CHECK_THROWS_AS(s.rule_of("nope"), engine::lookup_error);
+}
