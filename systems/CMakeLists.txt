@@ -2,6 +2,10 @@
 add_library(swsph_systems STATIC
   analytic/dam_break_solutions.cpp
   bed_interpolation/bed_interpolation.cpp
+  boundaries/buffer_view.cpp
+  boundaries/open_boundary_exchange.cpp
+  boundaries/open_boundary_motion.cpp
+  boundaries/open_boundary_state.cpp
   boundaries/virtual_images.cpp
   boundaries/wall_crossing_check.cpp
   cell_sort/cell_sort.cpp

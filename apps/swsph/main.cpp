@@ -180,9 +180,10 @@ int cmd_run(run_options ro, const common_options& o) {
   if (ro.restart.empty()) balance << "time,total_mass,inflow_mass,outflow_mass,relative_drift\n";
   auto log_balance = [&] {
     const double m = sim.total_mass();
-    char buf[160];
-    std::snprintf(buf, sizeof buf, "%.10g,%.17g,0,0,%.6e\n", sim.world().clock().time, m,
-                  mass0 > 0 ? (m - mass0) / mass0 : 0.0);
+    const auto [in, out] = sim.open_boundary_mass();
+    char buf[200];
+    std::snprintf(buf, sizeof buf, "%.10g,%.17g,%.17g,%.17g,%.6e\n", sim.world().clock().time, m, in, out,
+                  mass0 > 0 ? (m - (mass0 + in - out)) / mass0 : 0.0);
     balance << buf;
     balance.flush();
   };
@@ -287,9 +288,11 @@ int cmd_run(run_options ro, const common_options& o) {
   std::printf("metrics (%s/metrics.json):\n", out_dir.c_str());
   for (const auto& [k, v] : metrics.values()) std::printf("  %-36s %.6g\n", k.c_str(), v);
   const double m = sim.total_mass();
-  spdlog::info("{} steps in {:.2f} s wall ({:.3g} particle-steps/s); mass {:.10g} kg, drift {:.3e}; outputs in {}",
-               sim.world().clock().step, wall, wall > 0 ? static_cast<double>(particle_steps) / wall : 0.0, m,
-               mass0 > 0 ? (m - mass0) / mass0 : 0.0, out_dir);
+  const auto [m_in, m_out] = sim.open_boundary_mass();
+  spdlog::info("{} steps in {:.2f} s wall ({:.3g} particle-steps/s); mass {:.10g} kg (in {:.6g}, out {:.6g}), "
+               "balance error {:.3e}; outputs in {}",
+               sim.world().clock().step, wall, wall > 0 ? static_cast<double>(particle_steps) / wall : 0.0, m, m_in,
+               m_out, mass0 > 0 ? (m - (mass0 + m_in - m_out)) / mass0 : 0.0, out_dir);
   return exit_code;
 }
 

@@ -11,6 +11,7 @@
 #include "components/shallow_water.hpp"
 #include "engine/neighbour_list.hpp"
 #include "engine/step_context.hpp"
+#include "systems/boundaries/buffer_view.hpp"
 #include "systems/boundaries/virtual_images.hpp"
 #include "systems/solver/solver_settings.hpp"
 
@@ -28,6 +29,10 @@ void depth_newton::declare(engine::access& a) const {
   if (walls_) {
     declare_virtual_reads(a);
     a.write_resource(neighbours::fluid_virtual);
+  }
+  if (open_) {
+    declare_buffer_reads(a);
+    a.write_resource(neighbours::fluid_open_boundary);
   }
 }
 
@@ -53,6 +58,12 @@ void depth_newton::run(engine::step_context& ctx) {
   virtual_view vv;
   if (walls_)
     vv = read_virtual(ctx);
+  buffer_view bv;
+  engine::neighbour_list* fo = nullptr;
+  if (open_) {
+    bv = read_buffer(ctx);
+    fo = &ctx.write_resource<engine::neighbour_list>(neighbours::fluid_open_boundary);
+  }
   const std::size_t n = x.size();
   const int dim = st.dim;
   const real dm = static_cast<real>(dim);
@@ -111,6 +122,16 @@ void depth_newton::run(engine::step_context& ctx) {
                   alpha -= im.mass * r * kv.dw;
                 });
               }
+              if (fo)
+                for (auto o : fo->of(i)) {
+                  const real dx = x[i] - bv.x[o], dy = y[i] - bv.y[o];
+                  const real r2 = dx * dx + dy * dy;
+                  if (r2 >= reach2) continue;
+                  const real r = std::sqrt(r2);
+                  const auto kv = kern.eval(r, h_i, dim);
+                  S += bv.m[o] * kv.w;
+                  alpha -= bv.m[o] * r * kv.dw;
+                }
               const real R = r_i - S;
               const real err = std::abs(R) / r_i;
               real next = fixed_point ? S : r_i * (1 - dm * R / (dm * R + alpha));
@@ -150,6 +171,11 @@ void depth_newton::run(engine::step_context& ctx) {
       const point_cloud wall{vv.x, vv.y, {}};
       fv_builder_.build(ctx.par(), cloud, wall, search_criterion::source_h, st.support, false, *fv,
                         "set 'virtual'", st.search_skin, 1);
+    }
+    if (fo) {
+      const point_cloud buf{bv.x, bv.y, {}};
+      fo_builder_.build(ctx.par(), cloud, buf, search_criterion::source_h, st.support, false, *fo,
+                        "set 'open_boundary'", st.search_skin, 1);
     }
     std::copy(h.begin(), h.end(), hs.begin());
     ctx.report("newton_researches", 1);

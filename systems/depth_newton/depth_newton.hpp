@@ -3,14 +3,16 @@
 /// System `depth_newton` — water depth by summation with variable smoothing length (seed eqs. 2-3,
 /// Algorithm 4; scheme.md §9.1-9.2, the gather Newton-Raphson "G-NR").
 ///   predictor:  ρ ← ρ(1 + Δt D),  h ← h(1 − Δt D/d_m)          (D, Δt of the step just taken)
-///   Newton on F(ρ) = ρ − S(ρ),  S_i = m_i W(0,h_i) + Σ_j m_j W(r_ij,h_i) + Σ_images m^M W(r_ik,h_i),
+///   Newton on F(ρ) = ρ − S(ρ),  S_i = m_i W(0,h_i) + Σ_j m_j W(r_ij,h_i) + Σ_images m^M W(r_ik,h_i) + Σ_o m_o W(r_io,h_i),
 ///     α_i = −Σ m_j r W'(r,h_i) (same sets, no self term),  R = ρ − S,
 ///     ρ ← ρ[1 − d_m R/(d_m R + α)],  h = h0 (ρ_ref/ρ)^{1/d_m},  d = ρ/ρ_w,
 ///   until |R|/ρ ≤ tol (the update is always applied, so one step follows convergence) or k_max + 1 updates.
 ///
 /// Reads:  fluid/position_x, position_y, mass, reference_mass, reference_depth, reference_smoothing_length,
 ///         continuity_rate, velocity_x, velocity_y; virtual/position_x, position_y, normal_x, normal_y,
-///         wall_spacing (with walls); neighbours/fluid_fluid, fluid_virtual; solver/settings; the clock.
+///         wall_spacing (with walls); open_boundary/position, velocity, mass, depth, smoothing_length (with
+///         open boundaries: buffer particles are sources like fluid, kernel h_i, scheme.md §9.2);
+///         neighbours/fluid_fluid, fluid_virtual, fluid_open_boundary; solver/settings; the clock.
 /// Writes: fluid/density, depth, smoothing_length, search_smoothing_length; the neighbour lists when h
 ///         outgrows them (see below).
 /// Phase:  depth.   Timing group: C(t).   Counters: newton_iterations (summed over particles),
@@ -30,8 +32,8 @@ namespace swsph::systems {
 /// The depth Newton-Raphson system.
 class depth_newton final : public engine::system {
  public:
-  /// `walls`: whether a virtual set and the fluid_virtual list exist.
-  explicit depth_newton(bool walls) : walls_(walls) {}
+  /// `walls`: whether a virtual set and the fluid_virtual list exist; `open`: the same for open boundaries.
+  explicit depth_newton(bool walls, bool open = false) : walls_(walls), open_(open) {}
   std::string name() const override { return "depth_newton"; }
   engine::phase phase() const override { return engine::phase::depth; }
   engine::timing_group group() const override { return engine::timing_group::depth; }
@@ -39,8 +41,8 @@ class depth_newton final : public engine::system {
   void run(engine::step_context& ctx) override;
 
  private:
-  bool walls_;
-  neighbour_builder ff_builder_, fv_builder_;
+  bool walls_, open_;
+  neighbour_builder ff_builder_, fv_builder_, fo_builder_;
 };
 
 }  // namespace swsph::systems

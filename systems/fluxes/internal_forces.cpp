@@ -10,6 +10,7 @@
 #include "components/shallow_water.hpp"
 #include "engine/neighbour_list.hpp"
 #include "engine/step_context.hpp"
+#include "systems/boundaries/buffer_view.hpp"
 #include "systems/boundaries/virtual_images.hpp"
 #include "systems/fluxes/stabilisers.hpp"
 #include "systems/solver/solver_settings.hpp"
@@ -29,6 +30,7 @@ void internal_forces::declare(engine::access& a) const {
   if (walls_) {
     declare_virtual_reads(a);
   }
+  if (open_) declare_buffer_reads(a);
 }
 
 namespace {
@@ -47,7 +49,8 @@ struct fluid_view {
 
 template <class Kernel, class Stab, bool Muscl>
 void force_loop(engine::parallel& par, const fluid_view& f, const engine::neighbour_list& ff,
-                const engine::neighbour_list* fv, const virtual_view& vv, const solver_settings& st,
+                const engine::neighbour_list* fv, const virtual_view& vv, const buffer_view& bv,
+                const solver_settings& st,
                 std::span<const real> wave, std::span<const real> pcoef, std::span<real> ax, std::span<real> ay,
                 std::span<real> D) {
   const Kernel kern;
@@ -126,6 +129,36 @@ void force_loop(engine::parallel& par, const fluid_view& f, const engine::neighb
         Di += im.mass / f.rho[i] * ((f.u[i] - im.u) * s.ex + (f.v[i] - im.v) * s.ey) * dw;
       });
     }
+    if (bv.list)
+      for (auto o : bv.list->of(i)) {
+        const real dx = f.x[i] - bv.x[o], dy = f.y[i] - bv.y[o];
+        const real r2 = dx * dx + dy * dy;
+        if (r2 >= reach_i2 || r2 <= real(1e-18)) continue;
+        const real r = std::sqrt(r2);
+        const real dw = kern.dw(r, hi, dim);
+        const real rho_o = k.rho_w * bv.d[o];
+        pair_state s;
+        s.r = r;
+        s.ex = dx / r;
+        s.ey = dy / r;
+        s.ulx = bv.u[o];  // left = buffer particle, not reconstructed
+        s.uly = bv.v[o];
+        s.urx = f.u[i];
+        s.ury = f.v[i];
+        s.dl = bv.d[o];
+        s.dr = f.d[i];
+        s.rho_i = f.rho[i];
+        s.rho_j = rho_o;
+        s.p_i = pi_i;
+        s.p_j = 1 / (rho_o * rho_o);  // Ω_o = 1
+        s.c_bar = std::max(ci, std::sqrt(k.g * bv.d[o]) + std::sqrt(bv.u[o] * bv.u[o] + bv.v[o] * bv.v[o]));
+        s.h_bar = real(0.5) * (hi + bv.h[o]);
+        const auto c = stab(s, k);
+        const real coef = bv.m[o] * (c.ci + c.cj) * dw;
+        axi -= coef * s.ex;
+        ayi -= coef * s.ey;
+        Di += bv.m[o] / rho_o * ((f.u[i] - bv.u[o]) * s.ex + (f.v[i] - bv.v[o]) * s.ey) * dw;
+      }
     ax[i] = axi;
     ay[i] = dim == 2 ? ayi : real(0);
     D[i] = Di;
@@ -152,6 +185,8 @@ void internal_forces::run(engine::step_context& ctx) {
     fv = &ctx.read_resource<engine::neighbour_list>(neighbours::fluid_virtual);
     vv = read_virtual(ctx);
   }
+  buffer_view bv;
+  if (open_) bv = read_buffer(ctx);
   auto ax = ctx.write<internal_accel_x>("fluid");
   auto ay = ctx.write<internal_accel_y>("fluid");
   auto D = ctx.write<continuity_rate>("fluid");
@@ -169,9 +204,9 @@ void internal_forces::run(engine::step_context& ctx) {
     auto go = [&](auto stab) {
       using S = decltype(stab);
       if (st.muscl)
-        force_loop<K, S, true>(ctx.par(), f, ff, fv, vv, st, wave_, pcoef_, ax, ay, D);
+        force_loop<K, S, true>(ctx.par(), f, ff, fv, vv, bv, st, wave_, pcoef_, ax, ay, D);
       else
-        force_loop<K, S, false>(ctx.par(), f, ff, fv, vv, st, wave_, pcoef_, ax, ay, D);
+        force_loop<K, S, false>(ctx.par(), f, ff, fv, vv, bv, st, wave_, pcoef_, ax, ay, D);
     };
     switch (st.stabiliser) {
       case stabiliser_kind::artificial_viscosity: go(artificial_viscosity{}); break;

@@ -5,13 +5,16 @@
 /// images, with the stabiliser (artificial viscosity, Lax-Friedrichs or two-shocks Riemann) and the optional
 /// MUSCL reconstruction as evaluators (fluxes/stabilisers.hpp):
 ///   a_int,i = −Σ_j m_j [P̃_i χ^i ∇_iW(x_ij,h_i) + P̃_j χ^j ∇_iW(x_ij,h_j)] − Σ_images m^M (P̃_i + P̃_k) ∇_iW(x_ik,h_i)
+///            − Σ_o m_o (P̃_i + P̃_o) ∇_iW(x_io,h_i)          (open-boundary buffer particles, scheme.md §11.5)
 ///   D_i = Σ_j χ^i V_j u_ij·∇_iW(x_ij,h_i) + Σ_images (m^M/ρ_i)(u_i − u_k)·∇_iW(x_ik,h_i)
+///         + Σ_o (m_o/(ρ_w d_o)) u_io·∇_iW(x_io,h_i)
 /// χ^i = [10⁻⁹ < r < κh_i]. Each pair is evaluated from both sides with the same symmetric coefficients, so
 /// momentum is conserved pairwise (to round-off) without atomics.
 ///
 /// Reads:  fluid/position_x, position_y, velocity_x, velocity_y, mass, density, depth, smoothing_length,
 ///         alpha, reference_mass, reference_smoothing_length, grad_* (with MUSCL); virtual/* (with walls);
-///         neighbours/fluid_fluid, fluid_virtual; solver/settings.
+///         open_boundary/* (with open boundaries); neighbours/fluid_fluid, fluid_virtual, fluid_open_boundary;
+///         solver/settings.
 /// Writes: fluid/internal_accel_x, internal_accel_y, continuity_rate.
 /// Phase:  fluxes.   Timing group: A(t).
 /// Choices (scheme.md §11.4, §11.6, §21.4): the image term is the full symmetric pair term for every
@@ -19,7 +22,10 @@
 /// unbalanced); the image c̄ is c_i + |u_i| (the code's 0.5 + 2c_i is a typo); D uses the build-1/2 expression
 /// (un-reconstructed velocities) for every stabiliser (the Riemann build has sign errors there). Images are
 /// not reconstructed (their state is the particle's own). Ω = 1 for a particle whose h is at the cap of the
-/// depth solver or whose α is not positive (the grad-h factor assumes h = h(ρ)).
+/// depth solver or whose α is not positive (the grad-h factor assumes h = h(ρ)). Buffer pairs (one-way: the
+/// buffer particle gets no force) use the kernel h_i for both halves, Ω_o = 1, the buffer's own state as the
+/// left state without reconstruction, and the stabiliser chosen for the case (the code's build-1/2 and
+/// build-3 forms of §11.5 are the AV/LF and Riemann cases of this).
 
 #include <vector>
 
@@ -31,8 +37,8 @@ namespace swsph::systems {
 /// The internal-force system.
 class internal_forces final : public engine::system {
  public:
-  /// `walls`: whether a virtual set exists.
-  explicit internal_forces(bool walls) : walls_(walls) {}
+  /// `walls`: whether a virtual set exists; `open`: whether an open-boundary buffer set exists.
+  explicit internal_forces(bool walls, bool open = false) : walls_(walls), open_(open) {}
   std::string name() const override { return "internal_forces"; }
   engine::phase phase() const override { return engine::phase::fluxes; }
   engine::timing_group group() const override { return engine::timing_group::acceleration; }
@@ -40,7 +46,7 @@ class internal_forces final : public engine::system {
   void run(engine::step_context& ctx) override;
 
  private:
-  bool walls_;
+  bool walls_, open_;
   std::vector<real> wave_, pcoef_;  // per-particle c + |u| and 1/(Ω ρ²), rebuilt each step
 };
 

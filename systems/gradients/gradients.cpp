@@ -10,6 +10,7 @@
 #include "components/shallow_water.hpp"
 #include "engine/neighbour_list.hpp"
 #include "engine/step_context.hpp"
+#include "systems/boundaries/buffer_view.hpp"
 #include "systems/boundaries/virtual_images.hpp"
 #include "systems/solver/correction.hpp"
 #include "systems/solver/solver_settings.hpp"
@@ -29,6 +30,7 @@ void gradients::declare(engine::access& a) const {
   if (walls_) {
     declare_virtual_reads(a);
   }
+  if (open_) declare_buffer_reads(a);
 }
 
 void gradients::run(engine::step_context& ctx) {
@@ -58,6 +60,9 @@ void gradients::run(engine::step_context& ctx) {
     fv = &ctx.read_resource<engine::neighbour_list>(neighbours::fluid_virtual);
     vv = read_virtual(ctx);
   }
+  buffer_view bv;
+  if (open_) bv = read_buffer(ctx);
+  const real rho_w = st.water_density;
   const int dim = st.dim;
   const real image_factor = 2 * st.h_over_dx;
   with_kernel(st.kernel, [&](auto kern) {
@@ -66,27 +71,30 @@ void gradients::run(engine::step_context& ctx) {
       const real reach2 = kappa * kappa * h[i] * h[i];
       matrix2 M = matrix2::Zero();
       real a = 0, sd[2] = {0, 0}, su[2] = {0, 0}, sv[2] = {0, 0};
-      for (auto j : ff.of(i)) {
-        const real dx = x[i] - x[j], dy = y[i] - y[j];
+      // One neighbour's share of α, L and the three gradient sums (fluid and buffer particles alike).
+      auto add = [&](real dx, real dy, real mj, real Vj, real dj, real uj, real vj) {
         const real r2 = dx * dx + dy * dy;
-        if (r2 >= reach2 || r2 <= real(1e-18)) continue;
+        if (r2 >= reach2 || r2 <= real(1e-18)) return;
         const real r = std::sqrt(r2);
         const real dw = kern.dw(r, h[i], dim);
-        a -= m[j] * r * dw;
-        const real Vj = m[j] / rho[j];
+        a -= mj * r * dw;
         const real wx = dw * dx / r, wy = dw * dy / r;
         M(0, 0) -= Vj * wx * dx;
         M(0, 1) -= Vj * wx * dy;
         M(1, 0) -= Vj * wy * dx;
         M(1, 1) -= Vj * wy * dy;
-        const real ddd = Vj * (d[j] - d[i]), ddu = Vj * (u[j] - u[i]), ddv = Vj * (v[j] - v[i]);
+        const real ddd = Vj * (dj - d[i]), ddu = Vj * (uj - u[i]), ddv = Vj * (vj - v[i]);
         sd[0] += ddd * wx;
         sd[1] += ddd * wy;
         su[0] += ddu * wx;
         su[1] += ddu * wy;
         sv[0] += ddv * wx;
         sv[1] += ddv * wy;
-      }
+      };
+      for (auto j : ff.of(i)) add(x[i] - x[j], y[i] - y[j], m[j], m[j] / rho[j], d[j], u[j], v[j]);
+      if (open_)
+        for (auto o : bv.list->of(i))
+          add(x[i] - bv.x[o], y[i] - bv.y[o], bv.m[o], bv.m[o] / (rho_w * bv.d[o]), bv.d[o], bv.u[o], bv.v[o]);
       if (walls_) {
         const image_source src{x[i], y[i], u[i], v[i], h[i], h0[i], mref[i]};
         for_each_image(vv, *fv, i, src, image_factor, [&](const mirror_image& im) {

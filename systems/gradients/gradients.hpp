@@ -7,13 +7,15 @@
 /// One fused pass over the fluid-fluid list (α, M and the three gradients read the same neighbours).
 ///
 /// Reads:  fluid/position_x, position_y, mass, density, depth, smoothing_length, velocity_x, velocity_y,
-///         reference_mass, reference_smoothing_length; virtual/* (with walls); neighbours/fluid_fluid,
-///         fluid_virtual; solver/settings.
+///         reference_mass, reference_smoothing_length; virtual/* (with walls); open_boundary/* (with open
+///         boundaries); neighbours/fluid_fluid, fluid_virtual, fluid_open_boundary; solver/settings.
 /// Writes: fluid/alpha, correction_matrix, grad_depth_{x,y}, grad_u_{x,y}, grad_v_{x,y}.
 /// Phase:  gradients.   Timing group: C(t).
 /// Choice (scheme.md §10 [!]): L and the gradients are always built, whichever density solver or splitting
 /// setting is used (the splitting build of the code leaves L = 0, so MUSCL is inert there). Images enter α
-/// only, as in the code.
+/// only, as in the code. Open-boundary buffer particles (V_o = m_o/(ρw d_o)) enter α, M and the sums like
+/// fluid neighbours, so a particle at the inlet has a full support; the code adds them to the gradients
+/// uncorrected and leaves them out of L, which skews L there (scheme.md §10, §21.5).
 
 #include "engine/system.hpp"
 
@@ -22,8 +24,8 @@ namespace swsph::systems {
 /// The gradients system.
 class gradients final : public engine::system {
  public:
-  /// `walls`: whether a virtual set exists.
-  explicit gradients(bool walls) : walls_(walls) {}
+  /// `walls`: whether a virtual set exists; `open`: whether an open-boundary buffer set exists.
+  explicit gradients(bool walls, bool open = false) : walls_(walls), open_(open) {}
   std::string name() const override { return "gradients"; }
   engine::phase phase() const override { return engine::phase::gradients; }
   engine::timing_group group() const override { return engine::timing_group::depth; }
@@ -31,7 +33,7 @@ class gradients final : public engine::system {
   void run(engine::step_context& ctx) override;
 
  private:
-  bool walls_;
+  bool walls_, open_;
 };
 
 }  // namespace swsph::systems

@@ -147,7 +147,8 @@ std::vector<search_target> neighbour_search::standard_targets(bool with_virtual,
   if (with_virtual)
     t.push_back({std::string(s::virtual_boundary), std::string(nb::fluid_virtual), search_criterion::source_h});
   if (with_open_boundary)
-    t.push_back({std::string(s::open_boundary), std::string(nb::fluid_open_boundary), search_criterion::source_h});
+    t.push_back({std::string(s::open_boundary), std::string(nb::fluid_open_boundary), search_criterion::source_h,
+                 true});
   if (with_bed) t.push_back({std::string(s::bed), std::string(nb::fluid_bed), search_criterion::target_h});
   return t;
 }
@@ -180,10 +181,10 @@ void neighbour_search::run(engine::step_context& ctx) {
     auto& list = ctx.write_resource<engine::neighbour_list>(t.resource);
     const bool same = t.set == source_;
     const real skin_t = same ? skin_ : real(1);
-    // Sets other than the source do not move (walls, bed): their grid is cached by structural epoch.
+    // Static sets (walls, bed) keep their grid between steps, cached by structural epoch.
     const std::uint64_t epoch = ctx.epoch(t.set);
     builders_[k].build(ctx.par(), src, tgt, t.criterion, support_, same, list, "set '" + t.set + "'", skin_, skin_t,
-                       same ? nullptr : &epoch);
+                       same || t.moving ? nullptr : &epoch);
     pairs += list.pairs();
   }
   if (skin_ != 1) {

@@ -67,6 +67,7 @@ struct search_target {
   std::string set;            ///< target particle set
   std::string resource;       ///< neighbour-list resource written
   search_criterion criterion; ///< pair criterion
+  bool moving = false;        ///< the target set moves (open-boundary buffers): no cached target grid
 };
 
 /// The neighbour-search system.

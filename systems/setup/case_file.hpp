@@ -15,11 +15,12 @@
 ///                newton_tolerance (1e-3), newton_max_iterations (50), newton_every (1), h_over_dx (1.2),
 ///                friction_min_depth (m, 1e-3), sort_every (20), sort_displacement (0.5), search_skin (1.1),
 ///                h_cap_factor (4: h <= h_cap_factor·h0)
-///   [bed]        profile = flat | cosine_hump | paraboloid | file; spacing (m); h_over_dx (c_b, 1.2);
+///   [bed]        profile = flat | plane | cosine_hump | paraboloid | file; spacing (m); h_over_dx (c_b, 1.2);
 ///                manning (0); x, y = extent (default: the domain plus two spacings); particles (flat only,
 ///                default false: a flat bed is applied exactly without bed particles; true generates them as
 ///                the seed does, same results up to round-off, slower);
-///                flat: elevation; cosine_hump: centre, width, height (b = height/2·(1 + cos(2π(x−centre)/width))
+///                flat: elevation; plane: elevation (b at x = y = 0), slope = [∂b/∂x, ∂b/∂y] (1-D: a number);
+///                cosine_hump: centre, width, height (b = height/2·(1 + cos(2π(x−centre)/width))
 ///                for |x − centre| < width/2, in x); paraboloid: centre = [x, y], radius (a), height (z0)
 ///                (b = z0 r²/a²); file: file = "bed.csv" (columns x, y, elevation, manning, spacing; relative to
 ///                the case)
@@ -28,6 +29,13 @@
 ///   [[wall]]     1-D: x (m), normal (+1 or -1). 2-D: start = [x, y], end = [x, y], normal = [nx, ny] (into the
 ///                fluid), extend_start / extend_end (bool: one extra particle beyond that end, for corners with
 ///                an interior angle <= 180 deg). Both: spacing (m, default half the first fluid spacing).
+///   [[open_boundary]] (2-D) kind = inflow | outflow; start = [x, y], end = [x, y], normal = [nx, ny] (unit,
+///                into the domain, perpendicular to the segment); spacing (buffer Δ_k, default fluid[0].spacing);
+///                min_distance (δ_min, default spacing/2); condition, constant or a time series: depth (m),
+///                velocity (m/s, normal, > 0 into the domain) or discharge (m²/s per unit width, > 0 into the
+///                domain); or series = "file.csv" (relative to the case; header "time" plus any of depth,
+///                velocity, discharge; times increasing from <= 0 up to >= [time].end). Inflow needs velocity
+///                or discharge (and depth if supercritical), outflow needs depth.
 ///   [splitting]  eta (0.4), alpha (0.9), min_depth (1e-4 m), area_ratio (0.9); [[splitting.zone]] x, y,
 ///                area_ratio (default the table's)
 ///   [[gauge]]    name, x, y (2-D), measured (column in the reference file, default "<name>_m"): depth /
@@ -37,7 +45,10 @@
 ///   [output]     vtu (true), vtu_times (default every output), columns (fluid columns to write; [] = all),
 ///                walls (false: also write the virtual particles once), raster_cell (m, 2-D; 0 = none:
 ///                depth/speed at each VTU time and max depth/speed over all outputs as ESRI .asc)
-///   [reference]  type = none | ritter | stoker | lake_at_rest | thacker | gauges; gauges: file (CSV with
+///   [reference]  type = none | ritter | stoker | lake_at_rest | thacker | gauges | uniform_flow | steady_flow;
+///                uniform_flow: depth, velocity (the normal flow), steady_flow: discharge, downstream_depth (the
+///                frictionless subcritical steady state over the bed, by Bernoulli); both: x = [min, max] (the
+///                stretch compared, along y = domain centre), after (s: observations from then on are compared); gauges: file (CSV with
 ///                time_s and <name>_m columns, relative to the case), arrival_depth (0.005 m);
 ///                ritter/stoker: dam (x0), depth_left,
 ///                depth_right (stoker), min_depth (m: samples where the exact depth is below are left out);
@@ -70,12 +81,13 @@ struct wall_segment {
 
 /// The bed definition.
 struct bed_config {
-  std::string profile;                     ///< flat | cosine_hump | paraboloid | file
+  std::string profile;                     ///< flat | plane | cosine_hump | paraboloid | file
   double spacing = 0;                      ///< bed particle spacing
   double h_over_dx = 1.2;                  ///< c_b
   double manning = 0;                      ///< n
   double x_min = 0, x_max = 0, y_min = 0, y_max = 0;  ///< extent
-  double elevation = 0;                    ///< flat
+  double elevation = 0;                    ///< flat; plane: b at the origin
+  double slope_x = 0, slope_y = 0;         ///< plane: ∂b/∂x, ∂b/∂y
   double centre_x = 0, centre_y = 0;       ///< hump (x) / paraboloid centre
   double width = 0, height = 0, radius = 0;  ///< hump width/height; paraboloid radius a and height z0
   std::string file;                        ///< file profile: path resolved against the case folder
@@ -90,6 +102,27 @@ struct reference_config {
   double dam = 0, depth_left = 0, depth_right = 0, min_depth = 0;  ///< dam breaks
   double surface = 0;                      ///< lake at rest
   double centre_x = 0, centre_y = 0, radius = 0, height = 0, amplitude = 0;  ///< Thacker
+  double depth = 0, velocity = 0;          ///< uniform_flow: normal depth and velocity
+  double discharge = 0, downstream_depth = 0;  ///< steady_flow: q and the depth at the downstream end
+  double x_min = 0, x_max = 0;             ///< uniform_flow / steady_flow: compared stretch
+  double after = 0;                        ///< uniform_flow / steady_flow: compare observations from then on
+};
+
+/// An open boundary (scheme.md §16): a segment with two layers of buffer particles outside it, driven by a
+/// constant or tabulated condition (linear in time; NaN = not given at all).
+struct open_boundary_config {
+  std::string kind;                         ///< inflow (velocity or discharge imposed) | outflow (depth imposed)
+  double x0 = 0, y0 = 0, x1 = 0, y1 = 0;    ///< segment end points
+  double nx = 0, ny = 0;                    ///< unit normal into the domain
+  double spacing = 0;                       ///< buffer spacing Δ_k (normal to the boundary)
+  double min_distance = 0;                  ///< δ_min
+  std::vector<double> times;                ///< table times (one row for a constant condition)
+  std::vector<double> depth, velocity, discharge;  ///< table columns (NaN where not given)
+  std::string series;                       ///< the series file, if any (for messages)
+  /// Length of the segment.
+  double length() const;
+  /// Linear interpolation of a column at time t (clamped to the table).
+  double at(const std::vector<double>& column, double t) const;
 };
 
 /// Particle splitting (scheme.md §17).
@@ -167,6 +200,7 @@ struct case_config {
   std::vector<gauge_config> gauges;     ///< point gauges
   output_config output;                 ///< field output
   std::vector<probe_config> probes;     ///< probe lines
+  std::vector<open_boundary_config> open_boundaries;  ///< open boundaries (2-D)
 };
 
 /// Reads and validates `path` with `overrides` ("table.key=value"); throws engine::input_error.

@@ -8,6 +8,7 @@
 #include <numbers>
 #include <sstream>
 
+#include "components/open_boundary.hpp"
 #include "components/particle.hpp"
 #include "components/shallow_water.hpp"
 #include "engine/error.hpp"
@@ -97,6 +98,7 @@ void generate_fluid(const case_config& c, engine::particle_store& fluid,
 
 double bed_profile(const bed_config& b, double x, double y) {
   if (b.profile == "flat") return b.elevation;
+  if (b.profile == "plane") return b.elevation + b.slope_x * x + b.slope_y * y;
   if (b.profile == "cosine_hump") {
     const double s = x - b.centre_x;
     return std::abs(s) < 0.5 * b.width ? 0.5 * b.height * (1 + std::cos(2 * std::numbers::pi * s / b.width)) : 0.0;
@@ -165,6 +167,46 @@ void generate_bed(const case_config& c, engine::particle_store& bed) {
     h[k] = static_cast<real>(lat.h(b.h_over_dx));
     V[k] = static_cast<real>(lat.area());
   });
+}
+
+void add_open_boundary_columns(engine::particle_store& buffer) {
+  buffer.add<position_x>();
+  buffer.add<position_y>();
+  buffer.add<velocity_x>();
+  buffer.add<velocity_y>();
+  buffer.add<half_velocity_x>();
+  buffer.add<half_velocity_y>();
+  buffer.add<mass>();
+  buffer.add<depth>();
+  buffer.add<density>();
+  buffer.add<smoothing_length>();
+  buffer.add<reference_depth>();
+  buffer.add<reference_smoothing_length>();
+  buffer.add<open_boundary_index>();
+  buffer.add<open_boundary_lateral_spacing>();
+}
+
+void generate_open_boundaries(const case_config& c, engine::particle_store& buffer) {
+  add_open_boundary_columns(buffer);
+  for (std::size_t b = 0; b < c.open_boundaries.size(); ++b) {
+    const auto& ob = c.open_boundaries[b];
+    const double len = ob.length();
+    const std::size_t n = lattice_count(len, ob.spacing);
+    const double lat = len / static_cast<double>(n);
+    const double tx = (ob.x1 - ob.x0) / len, ty = (ob.y1 - ob.y0) / len;
+    const double h = c.h_over_dx * 0.5 * (ob.spacing + lat);
+    for (int layer = 0; layer < 2; ++layer)
+      for (std::size_t k = 0; k < n; ++k) {
+        const double zeta = (static_cast<double>(k) + 0.5) * lat, xi = -(layer + 0.5) * ob.spacing;
+        const auto r = buffer.append(1);
+        buffer.get<position_x>()[r] = static_cast<real>(ob.x0 + zeta * tx + xi * ob.nx);
+        buffer.get<position_y>()[r] = static_cast<real>(ob.y0 + zeta * ty + xi * ob.ny);
+        buffer.get<smoothing_length>()[r] = static_cast<real>(h);
+        buffer.get<reference_smoothing_length>()[r] = static_cast<real>(h);
+        buffer.get<open_boundary_index>()[r] = static_cast<std::uint32_t>(b);
+        buffer.get<open_boundary_lateral_spacing>()[r] = static_cast<real>(lat);
+      }
+  }
 }
 
 void generate_walls(const case_config& c, engine::particle_store& virt) {

@@ -25,12 +25,21 @@ std::size_t lattice_count(double length, double spacing);
 void generate_fluid(const case_config& c, engine::particle_store& fluid,
                     std::vector<std::pair<bool, double>>* surface_or_depth = nullptr);
 
-/// Bed elevation of an analytic profile at (x, y) (flat, cosine_hump, paraboloid).
+/// Bed elevation of an analytic profile at (x, y) (flat, plane, cosine_hump, paraboloid).
 double bed_profile(const bed_config& b, double x, double y);
 
 /// Appends bed particles: position, bed_elevation, manning, smoothing_length, area. Throws input_error for a
 /// malformed bed file (naming file and line).
 void generate_bed(const case_config& c, engine::particle_store& bed);
+
+/// Appends the two layers of buffer particles of every open boundary (scheme.md §4, §16): lateral slots
+/// N = lattice_count(ℓ, Δ_k) at ζ = (k + 1/2)ℓ/N, layers at ξ = −Δ_k/2 and −3Δ_k/2; columns position,
+/// velocity, half velocity, depth, density, mass, smoothing_length (h = c_h(Δ_k + ℓ/N)/2), reference depth and
+/// smoothing length, open_boundary_index and open_boundary_lateral_spacing. Depth, velocity and mass are
+/// set from the boundary condition by the open_boundary_state system.
+void generate_open_boundaries(const case_config& c, engine::particle_store& buffer);
+/// Registers the buffer set's columns (also used when a checkpoint is restored).
+void add_open_boundary_columns(engine::particle_store& buffer);
 
 /// Appends virtual wall particles: position, normal, wall_spacing.
 void generate_walls(const case_config& c, engine::particle_store& virt);

@@ -28,6 +28,9 @@
 #include "systems/setup/initial_particles.hpp"
 #include "systems/sources/bed_sources.hpp"
 #include "systems/splitting/particle_splitting.hpp"
+#include "systems/boundaries/open_boundary_exchange.hpp"
+#include "systems/boundaries/open_boundary_motion.hpp"
+#include "systems/boundaries/open_boundary_state.hpp"
 #include "systems/boundaries/wall_crossing_check.hpp"
 #include "systems/timestep/cfl_timestep.hpp"
 
@@ -45,6 +48,7 @@ void register_solver_systems(engine::system_registry& r) {
          [](const engine::parameters& p) {
            std::vector<std::string> sets{"fluid"};
            if (flag(p, "walls")) sets.push_back("virtual");
+           if (flag(p, "open")) sets.emplace_back(sets::open_boundary);
            if (flag(p, "bed")) sets.push_back("bed");
            return std::make_unique<cell_sort>(sets, static_cast<real>(p.number("support", 2)),
                                               cell_sort_policy{static_cast<int>(p.number("every_steps", 20)),
@@ -53,19 +57,24 @@ void register_solver_systems(engine::system_registry& r) {
   r.add({"neighbour_search", "cell-linked CSR lists fluid->fluid/virtual/bed (seed Algorithm 3)", "builtin",
          [](const engine::parameters& p) {
            return std::make_unique<neighbour_search>(
-               "fluid", neighbour_search::standard_targets(flag(p, "walls"), false, flag(p, "bed")),
+               "fluid", neighbour_search::standard_targets(flag(p, "walls"), flag(p, "open"), flag(p, "bed")),
                static_cast<real>(p.number("support", 2)), static_cast<real>(p.number("skin", 1)));
          }});
   r.add({"apply_commands", "applies deferred particle creation/deletion at a barrier", "builtin",
-         [](const engine::parameters&) { return std::make_unique<apply_commands>(std::vector<std::string>{"fluid"}); }});
+         [](const engine::parameters& p) {
+           std::vector<std::string> sets{"fluid"};
+           if (flag(p, "open")) sets.emplace_back(sets::open_boundary);
+           return std::make_unique<apply_commands>(sets);
+         }});
   r.add({"bed_interpolation", "Shepard bed, corrected gradient, curvature, Manning (seed eq. 5-6, 11-12)",
          "builtin", [](const engine::parameters&) { return std::make_unique<bed_interpolation>(); }});
   r.add({"depth_newton", "predictor + Newton-Raphson depth with variable h (seed eq. 2-3, Alg. 4)", "builtin",
-         [](const engine::parameters& p) { return std::make_unique<depth_newton>(flag(p, "walls")); }});
+         [](const engine::parameters& p) { return std::make_unique<depth_newton>(flag(p, "walls"), flag(p, "open")); }});
   r.add({"gradients", "alpha, correction matrix, corrected gradients of u, v, d (seed eq. 13)", "builtin",
-         [](const engine::parameters& p) { return std::make_unique<gradients>(flag(p, "walls")); }});
+         [](const engine::parameters& p) { return std::make_unique<gradients>(flag(p, "walls"), flag(p, "open")); }});
   r.add({"internal_forces", "momentum and continuity with AV / LF / two-shocks Riemann + MUSCL (eq. 7-8)",
-         "builtin", [](const engine::parameters& p) { return std::make_unique<internal_forces>(flag(p, "walls")); }});
+         "builtin", [](const engine::parameters& p) { return std::make_unique<internal_forces>(flag(p, "walls"), flag(p, "open"));
+         }});
   r.add({"bed_sources", "slope, curvature and Manning friction (seed eq. 4)", "builtin",
          [](const engine::parameters& p) { return std::make_unique<bed_sources>(flag(p, "bed_data")); }});
   r.add({"cfl_timestep", "CFL time step with wall limit, landing on output times (seed eq. 10)", "builtin",
@@ -95,6 +104,15 @@ void register_solver_systems(engine::system_registry& r) {
          }});
   r.add({"wall_crossing_check", "counts fluid particles whose step crossed a wall (must stay 0)", "builtin",
          [](const engine::parameters&) { return std::make_unique<wall_crossing_check>(); }});
+  r.add({"open_boundary_state", "buffer states from the interior and the inflow/outflow conditions (§16.2)",
+         "builtin", [](const engine::parameters&) { return std::make_unique<open_boundary_state>(); }});
+  r.add({"open_boundary_motion", "buffer particles drift along the boundary normal (§16.3)", "builtin",
+         [](const engine::parameters&) { return std::make_unique<open_boundary_motion>(); }});
+  r.add({"open_boundary_exchange", "fluid <-> buffer conversion, creation, deletion, mass tally (§16.4)",
+         "builtin", [](const engine::parameters& p) {
+           return std::make_unique<open_boundary_exchange>(p.number("x_min", 0), p.number("x_max", 0),
+                                                           p.number("y_min", 0), p.number("y_max", 0));
+         }});
   r.add({"split_velocity", "per-family velocity rescale after a split (momentum exact)", "builtin",
          [](const engine::parameters&) { return std::make_unique<split_velocity>(); }});
 }
@@ -136,6 +154,11 @@ engine::pipeline simulation::make_pipeline(bool initialisation) {
   p.set("walls", static_cast<std::int64_t>(has_walls()));
   p.set("bed", static_cast<std::int64_t>(has_bed()));
   p.set("bed_data", static_cast<std::int64_t>(has_bed_data()));
+  p.set("open", static_cast<std::int64_t>(has_open_boundaries()));
+  p.set("x_min", case_.x_min);
+  p.set("x_max", case_.x_max);
+  p.set("y_min", case_.y_min);
+  p.set("y_max", case_.y_max);
   p.set("support", static_cast<double>(st.support));
   p.set("skin", static_cast<double>(st.search_skin));
   p.set("every_steps", static_cast<std::int64_t>(case_.sort_every));
@@ -157,7 +180,12 @@ engine::pipeline simulation::make_pipeline(bool initialisation) {
   }
   engine::pipeline pl;
   std::vector<std::string> names;
-  if (!initialisation) names = {"internal_forces", "bed_sources", "cfl_timestep", "leapfrog", "apply_commands"};
+  if (has_open_boundaries()) names.emplace_back("open_boundary_state");
+  if (!initialisation)
+    for (const char* n : {"internal_forces", "bed_sources", "cfl_timestep", "leapfrog", "apply_commands"})
+      names.emplace_back(n);
+  if (!initialisation && has_open_boundaries())
+    for (const char* n : {"open_boundary_motion", "open_boundary_exchange"}) names.emplace_back(n);
   if (!initialisation && has_walls()) names.emplace_back("wall_crossing_check");
   if (split) names.emplace_back("particle_splitting");
   for (const char* n : {"cell_sort", "neighbour_search"}) names.emplace_back(n);
@@ -209,6 +237,12 @@ void simulation::create_sets(std::vector<std::pair<bool, double>>* init) {
     generate_walls(case_, world_.add_set("virtual"));
     auto& lines = world_.emplace<std::vector<wall_line>>(wall_segments_resource);
     for (const auto& w : case_.walls) lines.push_back({w.x0, w.y0, w.x1, w.y1});
+  }
+  if (has_open_boundaries()) {
+    auto& buffer = world_.add_set(std::string(sets::open_boundary));
+    if (init) generate_open_boundaries(case_, buffer);
+    else add_open_boundary_columns(buffer);
+    world_.emplace<std::vector<open_boundary_config>>(open_boundaries_resource, case_.open_boundaries);
   }
   if (has_bed()) {
     try {
@@ -474,6 +508,12 @@ double simulation::total_mass() {
   return engine::parallel_reduce(
       scheduler_->par(), m.size(), 0.0, [&](std::size_t i) { return static_cast<double>(m[i]); },
       [](double a, double b) { return a + b; });
+}
+
+std::pair<double, double> simulation::open_boundary_mass() const {
+  if (!world_.has(open_boundary_flux_resource)) return {0.0, 0.0};
+  const auto& f = const_cast<engine::world&>(world_).get<open_boundary_flux>(open_boundary_flux_resource);
+  return {f.inflow_mass, f.outflow_mass};
 }
 
 }  // namespace swsph::systems

@@ -3,8 +3,9 @@
 /// A case assembled into a running simulation: particle sets generated, settings resolved, the
 /// initialisation pass and the step pipeline built from registered systems, a scheduler and the profiler.
 ///
-/// Step pipeline (phase order, edges derived): internal_forces → bed_sources → cfl_timestep → leapfrog →
-/// apply_commands ‖ cell_sort → neighbour_search → bed_interpolation → depth_newton → gradients.
+/// Step pipeline (phase order, edges derived): [open_boundary_state] → internal_forces → bed_sources →
+/// cfl_timestep → leapfrog → [open_boundary_motion → open_boundary_exchange] → apply_commands ‖ cell_sort →
+/// neighbour_search → bed_interpolation → depth_newton → gradients (bracketed: with open boundaries).
 /// Initialisation (scheme.md §5): bed at the particles, depth from the surface (particles with d ≤ 0 are
 /// removed: dry start), m = ρ_w d A, then one pass of cell_sort..gradients with D = 0 and Δt = 0, which
 /// replaces ρ_w d by the SPH sum and sets h, α, L and the gradients.
@@ -82,6 +83,10 @@ class simulation {
   /// Whether the case has bed particles (a flat bed needs none: b and n are set directly, which is what the
   /// Shepard interpolation of a constant gives exactly, with zero gradient and curvature).
   bool has_bed() const { return case_.bed.has_value() && (case_.bed->profile != "flat" || case_.bed->particles); }
+  /// Whether the case has open boundaries (a buffer set).
+  bool has_open_boundaries() const { return !case_.open_boundaries.empty(); }
+  /// Mass that entered / left through open boundaries so far (0, 0 without them).
+  std::pair<double, double> open_boundary_mass() const;
   /// Whether there is bed data at all (slope and friction terms are needed).
   bool has_bed_data() const { return case_.bed.has_value(); }
 

@@ -5,6 +5,7 @@
 
 #include <Eigen/Dense>
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <fstream>
 #include <numeric>
@@ -47,11 +48,23 @@ void case_metrics::observe(simulation& sim, double t, bool final) {
     values_["virtual_particles"] = w.has_set("virtual") ? static_cast<double>(w.set("virtual").size()) : 0.0;
     values_["bed_particles"] = w.has_set("bed") ? static_cast<double>(w.set("bed").size()) : 0.0;
   }
-  const double drift = mass0_ > 0 ? std::abs(m - mass0_) / mass0_ : 0.0;
+  // Balance error: mass now against initial + inflow − outflow (0, 0 without open boundaries).
+  const auto [m_in, m_out] = sim.open_boundary_mass();
+  if (!started_balance_) {
+    started_balance_ = true;
+    in0_ = m_in;
+    out0_ = m_out;
+  }
+  const double drift = mass0_ > 0 ? std::abs(m - (mass0_ + (m_in - in0_) - (m_out - out0_))) / mass0_ : 0.0;
   values_["mass_relative_drift"] = std::max(values_["mass_relative_drift"], drift);
+  if (sim.has_open_boundaries()) {
+    values_["inflow_mass"] = m_in - in0_;
+    values_["outflow_mass"] = m_out - out0_;
+  }
   values_["particles_final"] = static_cast<double>(sim.fluid_count());
   const auto& type = case_.reference.type;
-  if (type == "thacker" || !case_.gauges.empty() || !case_.probes.empty()) {
+  const bool steady = type == "uniform_flow" || type == "steady_flow";
+  if (type == "thacker" || steady || !case_.gauges.empty() || !case_.probes.empty()) {
     // One binning of the fluid per observation serves every point sampled below.
     auto& f = sim.world().set("fluid");
     const auto& st = sim.settings();
@@ -62,6 +75,7 @@ void case_metrics::observe(simulation& sim, double t, bool final) {
   if ((type == "ritter" || type == "stoker") && t > 0) dam_break(sim, t, final ? "" : "_t" + time_tag(t));
   if (type == "lake_at_rest" && t > 0) lake_at_rest(sim, t, final);
   if (type == "thacker") thacker(sim, t, final);
+  if (steady) steady_flow(sim, t, final);
   if (!case_.gauges.empty()) gauges(sim, t, final);
   if (!case_.probes.empty() && !out_dir_.empty()) probes(sim, t);
   if (!case_.walls.empty()) {
@@ -297,6 +311,67 @@ bool interpolate_at(const shepard_sampler& sampler, double px, double py, double
   u_out = sm.u / sm.weight;
   v_out = sm.v / sm.weight;
   return true;
+}
+
+void case_metrics::steady_flow(simulation& sim, double t, bool final) {
+  const auto& r = case_.reference;
+  const double g = case_.gravity, dx = case_.fluid.front().spacing, yc = 0.5 * (case_.y_min + case_.y_max);
+  auto bed_at = [&](double x) { return case_.bed && case_.bed->profile != "file" ? bed_profile(*case_.bed, x, yc) : 0.0; };
+  const bool uniform = r.type == "uniform_flow";
+  const double q = uniform ? r.depth * r.velocity : r.discharge;
+  // Bernoulli: the subcritical root d > d_c of q²/(2g d²) + d + b(x) = E, by bisection.
+  const double d_out = r.downstream_depth, E = q * q / (2 * g * d_out * d_out) + d_out + bed_at(case_.x_max);
+  const double d_crit = std::cbrt(q * q / g);
+  auto exact = [&](double x) {
+    if (uniform) return r.depth;
+    double lo = d_crit, hi = std::max(E - bed_at(x), d_crit);
+    for (int k = 0; k < 200; ++k) {
+      const double mid = 0.5 * (lo + hi);
+      (q * q / (2 * g * mid * mid) + mid + bed_at(x) - E > 0 ? hi : lo) = mid;
+    }
+    return 0.5 * (lo + hi);
+  };
+  const auto n = static_cast<std::size_t>(std::floor((r.x_max - r.x_min) / dx)) + 1;
+  double max_rel = 0, sum_rel = 0, sum_q = 0;
+  std::vector<std::array<double, 5>> rows;
+  for (std::size_t k = 0; k < n; ++k) {
+    const double x = r.x_min + static_cast<double>(k) * dx;
+    double d = 0, u = 0, v = 0;
+    const bool wet = interpolate_at(sampler_, x, yc, d, u, v);
+    const double de = exact(x);
+    const double rel = wet ? std::abs(d - de) / de : 1.0;
+    max_rel = std::max(max_rel, rel);
+    sum_rel += rel;
+    sum_q += wet ? std::abs(u * d - q) / q : 1.0;
+    rows.push_back({x, wet ? d : 0.0, de, wet ? u : 0.0, wet ? u * d : 0.0});
+  }
+  if (t >= r.after - 1e-9 && t > 0)
+    values_["depth_max_rel_error"] = std::max(values_["depth_max_rel_error"], max_rel);
+  if (!final) return;
+  values_["depth_mean_rel_error"] = sum_rel / static_cast<double>(n);
+  values_["discharge_mean_rel_error"] = sum_q / static_cast<double>(n);
+  // Clumping at the inlet: nearest-neighbour distances near every inflow.
+  auto& f = sim.world().set("fluid");
+  auto x = f.get<position_x>();
+  auto y = f.get<position_y>();
+  double dmin = 1e300;
+  for (const auto& b : case_.open_boundaries) {
+    if (b.kind != "inflow") continue;
+    std::vector<std::size_t> near;
+    for (std::size_t i = 0; i < x.size(); ++i) {
+      const double xi = (x[i] - b.x0) * b.nx + (y[i] - b.y0) * b.ny;
+      if (xi >= 0 && xi < 5 * dx) near.push_back(i);
+    }
+    for (std::size_t a = 0; a < near.size(); ++a)
+      for (std::size_t c = a + 1; c < near.size(); ++c)
+        dmin = std::min(dmin, std::hypot(static_cast<double>(x[near[a]] - x[near[c]]),
+                                         static_cast<double>(y[near[a]] - y[near[c]])));
+  }
+  if (dmin < 1e300) values_["inlet_min_spacing_ratio"] = dmin / dx;
+  if (out_dir_.empty()) return;
+  std::ofstream csv(csv_path("steady_profile.csv"));
+  csv << "x,depth,exact_depth,u,discharge\n";
+  for (const auto& row : rows) csv << row[0] << "," << row[1] << "," << row[2] << "," << row[3] << "," << row[4] << "\n";
 }
 
 void case_metrics::thacker(simulation& sim, double t, bool final) {

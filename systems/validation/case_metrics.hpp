@@ -5,7 +5,7 @@
 ///
 /// Metrics (the suffix `_t<s>` marks values at an output time other than the final one):
 ///  - with walls: wall_crossings (particle steps that crossed a wall segment; must be 0);
-///  - always: mass_relative_drift (max over outputs of |M(t) − M0|/M0), particles_initial, particles_final,
+///  - always: mass_relative_drift (max over outputs of |M(t) − M0|/M0; see open boundaries below), particles_initial, particles_final,
 ///    virtual_particles, bed_particles;
 ///  - ritter / stoker (1-D dam breaks), over the particles with exact depth ≥ min_depth:
 ///    depth_mean_absolute_error, depth_mean_relative_error, depth_error_std_dev, and the same for speed;
@@ -26,7 +26,15 @@
 ///    measured; only for gauges dry at t = 0);
 ///  - thacker: centre_depth_max_relative_error, centre_speed_max_error (m/s) over the outputs, against the
 ///    exact solution; surface_plane_rms_residual (plane fit of η over particles deeper than 5 % of h0, max
-///    over outputs); min_depth; CSV centre_series.csv.
+///    over outputs); min_depth; CSV centre_series.csv;
+///  - uniform_flow / steady_flow (open-boundary channels), sampled every fluid spacing along y = domain
+///    centre over reference.x, against the normal depth or the frictionless subcritical Bernoulli solution
+///    q²/(2g d²) + d + b = const (the downstream depth fixing the constant): depth_max_rel_error (max over
+///    the outputs from reference.after on), depth_mean_rel_error and discharge_mean_rel_error (|u d − q|/q)
+///    at the final output, inlet_min_spacing_ratio (smallest nearest-neighbour distance of the fluid particles
+///    within 5 spacings of an inflow, over the fluid spacing: clumping shows as a small value), inflow_mass,
+///    outflow_mass; CSV steady_profile.csv (x, depth, exact_depth, u, discharge) at the final output. With
+///    open boundaries mass_relative_drift is the balance error |M − (M0 + inflow − outflow)| / M0.
 
 #include <map>
 #include <string>
@@ -53,6 +61,7 @@ class case_metrics {
   void dam_break(simulation& sim, double t, const std::string& suffix);
   void lake_at_rest(simulation& sim, double t, bool final);
   void thacker(simulation& sim, double t, bool final);
+  void steady_flow(simulation& sim, double t, bool final);
   void gauges(simulation& sim, double t, bool final);
   void probes(simulation& sim, double t);
   void compare_gauges();
@@ -62,6 +71,8 @@ class case_metrics {
   std::string out_dir_;
   double mass0_ = 0;
   bool started_ = false;
+  bool started_balance_ = false;
+  double in0_ = 0, out0_ = 0;  // open-boundary tallies at the first observation
   bool probes_started_ = false;
   std::map<std::string, double> values_;
   std::vector<std::vector<double>> series_;  // per-output rows of the series metrics

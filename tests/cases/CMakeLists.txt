@@ -58,3 +58,19 @@ swsph_case_test(box_obstacle_short box_obstacle/case.toml ARGS --set time.end=0.
 swsph_case_test(box_obstacle box_obstacle/case.toml LABEL validation CHECKS
   "h4_nmae<0.10" "h2_nmae<0.15" "h1_nmae<0.15" "h3_nmae<0.15" "h2_arrival_error_s<0.1" "h2_arrival_error_s>-0.1"
   "wall_crossings<0.5" "mass_relative_drift<1e-12")
+
+# Open boundaries. Uniform channel flow at normal depth (goal: error <= 2 % over a long run, no clumping at
+# the inlet) and subcritical flow over a hump against Bernoulli; mass_relative_drift is the balance error
+# |M − (M0 + inflow − outflow)|/M0 there. Short runs in the default suite, the full ones as validations.
+swsph_case_test(channel_uniform_short channel_uniform/case.toml
+  ARGS --set time.end=5.0 --set reference.after=1.0 CHECKS
+  "depth_max_rel_error<0.02" "discharge_mean_rel_error<0.02" "inlet_min_spacing_ratio>0.5" "inflow_mass>40"
+  "outflow_mass>40" "wall_crossings<0.5" "mass_relative_drift<1e-12")
+swsph_case_test(channel_uniform channel_uniform/case.toml LABEL validation CHECKS
+  "depth_max_rel_error<0.02" "depth_mean_rel_error<0.01" "discharge_mean_rel_error<0.02"
+  "inlet_min_spacing_ratio>0.5" "wall_crossings<0.5" "mass_relative_drift<1e-12")
+swsph_case_test(channel_hump_short channel_hump/case.toml ARGS --set time.end=10.0 --set time.output_interval=5.0
+  CHECKS "depth_mean_rel_error<0.03" "inflow_mass>1e4" "wall_crossings<0.5" "mass_relative_drift<1e-12")
+swsph_case_test(channel_hump channel_hump/case.toml LABEL validation CHECKS
+  "depth_max_rel_error<0.03" "depth_mean_rel_error<0.01" "discharge_mean_rel_error<0.02"
+  "inlet_min_spacing_ratio>0.5" "wall_crossings<0.5" "mass_relative_drift<1e-12")

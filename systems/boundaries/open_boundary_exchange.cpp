@@ -1,0 +1,231 @@
+/// \file open_boundary_exchange.cpp
+/// Fluid ↔ buffer conversion, creation and deletion at open boundaries (scheme.md §16.4).
+
+#include "systems/boundaries/open_boundary_exchange.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "components/neighbours.hpp"
+#include "components/open_boundary.hpp"
+#include "components/particle.hpp"
+#include "components/shallow_water.hpp"
+#include "engine/binary_io.hpp"
+#include "engine/step_context.hpp"
+#include "engine/world.hpp"
+#include "systems/setup/initial_particles.hpp"
+#include "systems/solver/solver_settings.hpp"
+
+namespace swsph::systems {
+
+using namespace components;
+
+namespace {
+const std::string ob_set(sets::open_boundary);
+
+/// The state a particle carries across the boundary.
+struct carried {
+  real x, y, u, v, hu, hv, m, d, h, d0, h0;
+};
+
+/// Writes the carried state into row r of a fluid or buffer store (ρ = ρw d).
+void put_carried(engine::particle_store& s, std::size_t r, const carried& c, real rho_w) {
+  s.get<position_x>()[r] = c.x;
+  s.get<position_y>()[r] = c.y;
+  s.get<velocity_x>()[r] = c.u;
+  s.get<velocity_y>()[r] = c.v;
+  s.get<half_velocity_x>()[r] = c.hu;
+  s.get<half_velocity_y>()[r] = c.hv;
+  s.get<mass>()[r] = c.m;
+  s.get<depth>()[r] = c.d;
+  s.get<density>()[r] = rho_w * c.d;
+  s.get<smoothing_length>()[r] = c.h;
+  s.get<reference_depth>()[r] = c.d0;
+  s.get<reference_smoothing_length>()[r] = c.h0;
+}
+}  // namespace
+
+void open_boundary_exchange::declare(engine::access& a) const {
+  for (const std::string& s : {std::string("fluid"), ob_set}) {
+    a.read<position_x>(s).read<position_y>(s).read<velocity_x>(s).read<velocity_y>(s);
+    a.read<half_velocity_x>(s).read<half_velocity_y>(s).read<mass>(s).read<depth>(s).read<smoothing_length>(s);
+    a.read<reference_depth>(s).read<reference_smoothing_length>(s).read<engine::particle_id>(s);
+  }
+  a.read<open_boundary_index>(ob_set);
+  a.read_resource(open_boundaries_resource).read_resource(settings_resource);
+  a.write_resource(open_boundary_flux_resource);
+}
+
+void open_boundary_exchange::attach(engine::world& w) {
+  if (!w.has(open_boundary_flux_resource)) w.emplace<open_boundary_flux>(open_boundary_flux_resource);
+  flux_ = &w.get<open_boundary_flux>(open_boundary_flux_resource);
+}
+
+void open_boundary_exchange::save_state(std::ostream& os) const {
+  engine::put_binary(os, *flux_);
+}
+
+void open_boundary_exchange::load_state(std::istream& is) { *flux_ = engine::take_binary<open_boundary_flux>(is); }
+
+void open_boundary_exchange::run(engine::step_context& ctx) {
+  const auto& obs = ctx.read_resource<std::vector<open_boundary_config>>(open_boundaries_resource);
+  const auto& st = ctx.read_resource<solver_settings>(settings_resource);
+  auto& flux = ctx.write_resource<open_boundary_flux>(open_boundary_flux_resource);
+  const auto entered0 = flux.entered, left0 = flux.left;
+  struct columns {
+    std::span<const real> x, y, u, v, hu, hv, m, d, h, d0, h0;
+    std::span<const engine::particle_id_t> id;
+    carried at(std::size_t i) const { return {x[i], y[i], u[i], v[i], hu[i], hv[i], m[i], d[i], h[i], d0[i], h0[i]}; }
+  };
+  auto read_set = [&](const std::string& s) {
+    return columns{ctx.read<position_x>(s),       ctx.read<position_y>(s),       ctx.read<velocity_x>(s),
+                   ctx.read<velocity_y>(s),       ctx.read<half_velocity_x>(s),  ctx.read<half_velocity_y>(s),
+                   ctx.read<mass>(s),             ctx.read<depth>(s),            ctx.read<smoothing_length>(s),
+                   ctx.read<reference_depth>(s),  ctx.read<reference_smoothing_length>(s),
+                   ctx.read<engine::particle_id>(s)};
+  };
+  const columns f = read_set("fluid"), o = read_set(ob_set);
+  auto ok = ctx.read<open_boundary_index>(ob_set);
+  std::vector<boundary_frame> frames;
+  for (const auto& b : obs) frames.emplace_back(b);
+  const std::size_t nb = obs.size();
+
+  // Fluid: 0 stays, 1 + b leaves through boundary b, 255 leaves the domain box.
+  flag_.assign(f.x.size(), 0);
+  engine::parallel_for(ctx.par(), f.x.size(), [&](std::size_t i) {
+    if (f.x[i] < x_min_ || f.x[i] > x_max_ || f.y[i] < y_min_ || f.y[i] > y_max_) {
+      flag_[i] = 255;
+      return;
+    }
+    for (std::size_t b = 0; b < nb; ++b)
+      if (frames[b].xi(f.x[i], f.y[i]) < 0 && frames[b].lateral(frames[b].zeta(f.x[i], f.y[i]))) {
+        flag_[i] = static_cast<std::uint8_t>(1 + b);
+        return;
+      }
+  });
+
+  // Buffer particles that survive this step (their positions are what δ_min checks see), plus those
+  // created in it.
+  std::vector<std::uint8_t> alive(o.x.size(), 1);
+  std::vector<std::pair<real, real>> created;
+  auto& cmd = ctx.commands();
+  auto destroy_buffer = [&](std::size_t k) {
+    if (!alive[k]) return;
+    alive[k] = 0;
+    cmd.destroy(ob_set, o.id[k]);
+  };
+  for (std::size_t k = 0; k < o.x.size(); ++k) {
+    const auto& fr = frames[ok[k]];
+    const double xi = fr.xi(o.x[k], o.y[k]), z = fr.zeta(o.x[k], o.y[k]);
+    if (xi < -2 * obs[ok[k]].spacing || !fr.lateral(z) || o.x[k] < x_min_ - 4 * obs[ok[k]].spacing ||
+        o.x[k] > x_max_ + 4 * obs[ok[k]].spacing || o.y[k] < y_min_ - 4 * obs[ok[k]].spacing ||
+        o.y[k] > y_max_ + 4 * obs[ok[k]].spacing)
+      destroy_buffer(k);
+  }
+  // Close pairs: the later one in index order goes.
+  for (std::size_t k = 0; k < o.x.size(); ++k) {
+    if (!alive[k]) continue;
+    const real dmin = static_cast<real>(obs[ok[k]].min_distance);
+    for (std::size_t l = k + 1; l < o.x.size(); ++l)
+      if (alive[l] && ok[l] == ok[k]) {
+        const real dx = o.x[k] - o.x[l], dy = o.y[k] - o.y[l];
+        if (dx * dx + dy * dy < dmin * dmin) destroy_buffer(l);
+      }
+  }
+  auto buffer_near = [&](real x, real y, real dmin, std::size_t skip) {
+    for (std::size_t l = 0; l < o.x.size(); ++l) {
+      if (l == skip || !alive[l]) continue;
+      const real dx = x - o.x[l], dy = y - o.y[l];
+      if (dx * dx + dy * dy < dmin * dmin) return true;
+    }
+    for (const auto& [cx, cy] : created) {
+      const real dx = x - cx, dy = y - cy;
+      if (dx * dx + dy * dy < dmin * dmin) return true;
+    }
+    return false;
+  };
+  const real rho_w = st.water_density, dm = static_cast<real>(st.dim);
+
+  // Buffer → fluid, with a replacement buffer particle 2Δ_k upstream.
+  std::vector<std::uint32_t> near_fluid;
+  for (std::uint32_t i = 0; i < f.x.size(); ++i)
+    if (flag_[i] == 0)
+      for (std::size_t b = 0; b < nb; ++b) {
+        const double xi = frames[b].xi(f.x[i], f.y[i]);
+        if (xi < 4 * obs[b].spacing) {
+          near_fluid.push_back(i);
+          break;
+        }
+      }
+  for (std::size_t k = 0; k < o.x.size(); ++k) {
+    if (!alive[k]) continue;
+    const auto& b = obs[ok[k]];
+    const auto& fr = frames[ok[k]];
+    if (!(fr.xi(o.x[k], o.y[k]) > 0)) continue;
+    const carried c = o.at(k);
+    // Nearest fluid particle: the template of the new one's other columns.
+    std::size_t best = f.x.size();
+    real best_r2 = 0;
+    for (auto i : near_fluid) {
+      const real dx = f.x[i] - c.x, dy = f.y[i] - c.y, r2 = dx * dx + dy * dy;
+      if (best == f.x.size() || r2 < best_r2) {
+        best = i;
+        best_r2 = r2;
+      }
+    }
+    carried cf = o.at(k);
+    cf.d0 = cf.d;  // the fluid's reference state is the one it enters with
+    auto init_fluid = [cf, rho_w, dm](engine::particle_store& s, std::size_t r) {
+      put_carried(s, r, cf, rho_w);
+      const carried& c = cf;
+      s.get<reference_mass>()[r] = c.m;
+      s.get<search_smoothing_length>()[r] = c.h;
+      s.get<alpha>()[r] = dm * rho_w * c.d;
+      s.get<continuity_rate>()[r] = 0;
+    };
+    if (best < f.x.size()) {
+      const engine::particle_id_t tid = f.id[best];
+      cmd.spawn("fluid", init_fluid, &tid);
+    } else {
+      cmd.spawn("fluid", init_fluid);
+    }
+    flux.inflow_mass += static_cast<double>(c.m);
+    ++flux.entered;
+    destroy_buffer(k);
+    const real px = c.x - static_cast<real>(2 * b.spacing * b.nx), py = c.y - static_cast<real>(2 * b.spacing * b.ny);
+    if (!buffer_near(px, py, static_cast<real>(b.min_distance), k)) {
+      const engine::particle_id_t tid = o.id[k];
+      cmd.spawn(ob_set, [px, py](engine::particle_store& s, std::size_t r) {
+        s.get<position_x>()[r] = px;
+        s.get<position_y>()[r] = py;
+      }, &tid);
+      created.emplace_back(px, py);
+    }
+  }
+
+  // Fluid → buffer (or removed).
+  for (std::size_t i = 0; i < f.x.size(); ++i) {
+    if (flag_[i] == 0) continue;
+    cmd.destroy("fluid", f.id[i]);
+    flux.outflow_mass += static_cast<double>(f.m[i]);
+    ++flux.left;
+    if (flag_[i] == 255) continue;
+    const std::uint32_t bi = flag_[i] - 1u;
+    const auto& b = obs[bi];
+    carried c = f.at(i);
+    c.d0 = c.d;  // the buffer's fallback depth is the last one it had
+    if (frames[bi].xi(c.x, c.y) < -2 * b.spacing || buffer_near(c.x, c.y, static_cast<real>(b.min_distance), o.x.size()))
+      continue;
+    const real lat = static_cast<real>(b.length() / static_cast<double>(lattice_count(b.length(), b.spacing)));
+    cmd.spawn(ob_set, [c, bi, lat, rho_w](engine::particle_store& s, std::size_t r) {
+      put_carried(s, r, c, rho_w);
+      s.get<open_boundary_index>()[r] = bi;
+      s.get<open_boundary_lateral_spacing>()[r] = lat;
+    });
+    created.emplace_back(c.x, c.y);
+  }
+  ctx.report("open_boundary_entered", static_cast<double>(flux.entered - entered0));
+  ctx.report("open_boundary_left", static_cast<double>(flux.left - left0));
+}
+
+}  // namespace swsph::systems

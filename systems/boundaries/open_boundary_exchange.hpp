@@ -1,0 +1,54 @@
+#pragma once
+/// \file open_boundary_exchange.hpp
+/// System `open_boundary_exchange` — particles crossing an open boundary change sets (Vacondio et al. 2012;
+/// scheme.md §16.4), after the drift, through the command buffer (applied by `apply_commands` at the
+/// topology barrier):
+///   fluid → buffer: a fluid particle with ξ < 0 and 0 ≤ ζ ≤ ℓ of some boundary is removed; a buffer
+///     particle with its state is created there unless another buffer particle (live, or created in this
+///     step) lies within δ_min. A fluid particle outside the [domain] box is removed too.
+///   buffer → fluid: a buffer particle with ξ > 0 becomes a fluid particle (m_ref = m, h0 = h, d0 = d,
+///     ρ = ρw d, α = d_m ρ, D = 0), and a replacement buffer particle is placed at ξ − 2Δ_k unless one lies
+///     within δ_min; the new fluid particle starts as a copy of its nearest fluid neighbour, so every other
+///     column (bed data, a plug-in's concentration) gets a zero-gradient inflow value.
+///   buffer deletion: ξ < −2Δ_k, outside the lateral range, or within δ_min of a buffer particle earlier in
+///     index order.
+/// Every created and removed fluid mass is tallied (open_boundaries/flux): total fluid mass = initial +
+/// inflow − outflow to round-off.
+///
+/// Reads:  fluid/position_x, position_y, velocity_x, velocity_y, half_velocity_x, half_velocity_y, mass,
+///         depth, density, smoothing_length, reference_depth, reference_smoothing_length, particle_id;
+///         open_boundary/ the same columns and open_boundary_index;
+///         open_boundaries/config, solver/settings.
+/// Writes: open_boundaries/flux; commands (creation/deletion in fluid and open_boundary).
+/// Phase:  integrate (after the drift and the buffer motion).   Timing group: other.
+/// Choices (scheme.md §16.4, §21.5): particles created in this step are seen by the δ_min checks (the code
+/// only sees those already in its cell lists); the inverse frame transform is x_k + ξ n + ζ t (the code
+/// misplaces σ_k); new fluid gets D = 0 instead of an unset value; stable ids and compaction of every column
+/// replace the code's never-compacted buffer arrays.
+
+#include "engine/system.hpp"
+#include "systems/boundaries/open_boundary_frame.hpp"
+
+namespace swsph::systems {
+
+/// The exchange system.
+class open_boundary_exchange final : public engine::system {
+ public:
+  /// `domain`: the case's box (x_min, x_max, y_min, y_max); fluid outside it is removed.
+  open_boundary_exchange(double x_min, double x_max, double y_min, double y_max)
+      : x_min_(x_min), x_max_(x_max), y_min_(y_min), y_max_(y_max) {}
+  std::string name() const override { return "open_boundary_exchange"; }
+  engine::phase phase() const override { return engine::phase::integrate; }
+  void declare(engine::access& a) const override;
+  void attach(engine::world& w) override;
+  void run(engine::step_context& ctx) override;
+  void save_state(std::ostream& os) const override;
+  void load_state(std::istream& is) override;
+
+ private:
+  double x_min_, x_max_, y_min_, y_max_;
+  open_boundary_flux* flux_ = nullptr;  // the world's resource
+  std::vector<std::uint8_t> flag_;
+};
+
+}  // namespace swsph::systems
