@@ -15,6 +15,7 @@ add_library(swsph_systems STATIC
   gradients/gradients.cpp
   integration/leapfrog.cpp
   kernels/kernels.cpp
+  merging/particle_merging.cpp
   neighbour_search/neighbour_search.cpp
   output/atomic_file.cpp
   output/field_output.cpp

@@ -11,6 +11,23 @@
 
 namespace swsph::systems {
 
+bool segment_crosses_walls(const std::vector<wall_line>& walls, double px, double py, double qx, double qy) {
+  auto cross = [](double ax, double ay, double bx, double by, double cx, double cy) {
+    return (bx - ax) * (cy - ay) - (by - ay) * (cx - ax);
+  };
+  for (const auto& w : walls) {
+    if (w.x0 == w.x1 && w.y0 == w.y1) {
+      if ((px - w.x0) * (qx - w.x0) <= 0) return true;
+      continue;
+    }
+    const double d1 = cross(w.x0, w.y0, w.x1, w.y1, px, py), d2 = cross(w.x0, w.y0, w.x1, w.y1, qx, qy);
+    const double d3 = cross(px, py, qx, qy, w.x0, w.y0), d4 = cross(px, py, qx, qy, w.x1, w.y1);
+    if (((d1 >= 0 && d2 <= 0) || (d1 <= 0 && d2 >= 0)) && ((d3 >= 0 && d4 <= 0) || (d3 <= 0 && d4 >= 0)))
+      return true;
+  }
+  return false;
+}
+
 using namespace components;
 
 void wall_crossing_check::declare(engine::access& a) const {

@@ -19,6 +19,10 @@ struct wall_line {
   double x0, y0, x1, y1;  ///< end points
 };
 
+/// Whether the segment p → q crosses (or touches) any wall segment; a 1-D wall point is crossed when p and q
+/// lie on different sides of it (or on it). Used by splitting and merging to never act across a wall.
+bool segment_crosses_walls(const std::vector<wall_line>& walls, double px, double py, double qx, double qy);
+
 /// Resource name of the segments.
 inline constexpr const char* wall_segments_resource = "walls/segments";
 

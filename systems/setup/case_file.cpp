@@ -812,6 +812,44 @@ case_config load_case_text(const std::string& source, const std::string& path,
     if (sp.zones.empty()) t.fail("zone", "at least one [[splitting.zone]]");
     t.finish();
   }
+  if (auto* tab = section("merging", false)) {
+    table_reader t(path, "merging", *tab);
+    auto& mg = c.merging;
+    mg.enabled = true;
+    mg.area_ratio = t.positive("area_ratio", 0.5);
+    t.mark("zone");
+    if (auto* node = tab->get("zone")) {
+      auto* arr = node->as_array();
+      if (!arr || !arr->is_array_of_tables()) t.fail("zone", "[[merging.zone]] tables");
+      for (std::size_t z = 0; z < arr->size(); ++z) {
+        const std::string zname = "merging.zone[" + std::to_string(z) + "]";
+        table_reader zt(path, zname, *(*arr)[z].as_table());
+        splitting_config::zone zone{};
+        auto x = zt.range("x");
+        if (!x) zt.fail("x", "an array [min, max] (the key is missing)");
+        std::tie(zone.x_min, zone.x_max) = *x;
+        if (two_d) {
+          auto y = zt.range("y");
+          if (!y) zt.fail("y", "an array [min, max] (the key is missing)");
+          std::tie(zone.y_min, zone.y_max) = *y;
+        } else {
+          zone.y_min = -1;
+          zone.y_max = 1;
+        }
+        zone.area_ratio = zt.positive("area_ratio", mg.area_ratio);
+        zt.finish();
+        for (std::size_t s = 0; s < c.splitting.zones.size(); ++s) {
+          const auto& sz = c.splitting.zones[s];
+          if (zone.x_min < sz.x_max && sz.x_min < zone.x_max && zone.y_min < sz.y_max && sz.y_min < zone.y_max)
+            zt.fail("x", "a zone that does not overlap splitting.zone[" + std::to_string(s) +
+                             "] (particles would be split and merged back)");
+        }
+        mg.zones.push_back(zone);
+      }
+    }
+    if (mg.zones.empty()) t.fail("zone", "at least one [[merging.zone]]");
+    t.finish();
+  }
   if (auto* arr = table_array("gauge")) {
     for (std::size_t g = 0; g < arr->size(); ++g) {
       table_reader t(path, "gauge[" + std::to_string(g) + "]", *(*arr)[g].as_table());

@@ -38,6 +38,9 @@
 ///                or discharge (and depth if supercritical), outflow needs depth.
 ///   [splitting]  eta (0.4), alpha (0.9), min_depth (1e-4 m), area_ratio (0.9); [[splitting.zone]] x, y,
 ///                area_ratio (default the table's)
+///   [merging]    area_ratio (0.5); [[merging.zone]] x, y, area_ratio (default the table's): pairs of particles
+///                smaller than ratio × the largest initial area inside a zone are merged; zones may not overlap
+///                splitting zones
 ///   [[gauge]]    name, x, y (2-D), measured (column in the reference file, default "<name>_m"): depth /
 ///                surface / velocity series written to gauges.csv at every output
 ///   [[probe]]    name, start = [x, y] (1-D: x), end, points (>= 2): a line of points written to
@@ -138,6 +141,13 @@ struct splitting_config {
   std::vector<zone> zones;     ///< refinement zones
 };
 
+/// Particle merging (scheme.md §18).
+struct merging_config {
+  bool enabled = false;        ///< a [merging] table is present
+  double area_ratio = 0.5;     ///< default trigger: area < ratio × largest initial area
+  std::vector<splitting_config::zone> zones;  ///< merge zones (rectangle and trigger ratio)
+};
+
 /// A point gauge (depth, surface, velocity time series).
 struct gauge_config {
   std::string name;  ///< snake_case name (column prefix, metric prefix)
@@ -197,6 +207,7 @@ struct case_config {
   std::vector<wall_segment> walls;      ///< walls
   reference_config reference;           ///< reference for metrics
   splitting_config splitting;           ///< particle splitting
+  merging_config merging;               ///< particle merging
   std::vector<gauge_config> gauges;     ///< point gauges
   output_config output;                 ///< field output
   std::vector<probe_config> probes;     ///< probe lines

@@ -4,6 +4,7 @@
 #include "systems/solver/simulation.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -24,6 +25,7 @@
 #include "systems/fluxes/internal_forces.hpp"
 #include "systems/gradients/gradients.hpp"
 #include "systems/integration/leapfrog.hpp"
+#include "systems/merging/particle_merging.hpp"
 #include "systems/neighbour_search/neighbour_search.hpp"
 #include "systems/setup/initial_particles.hpp"
 #include "systems/sources/bed_sources.hpp"
@@ -41,6 +43,22 @@ namespace neighbours = components::neighbours;
 
 namespace {
 bool flag(const engine::parameters& p, const std::string& k) { return p.number(k, 0) != 0; }
+
+/// Zones passed as "x_min,x_max,y_min,y_max,ratio;..." (splitting and merging parameters).
+std::vector<std::array<double, 5>> parse_zones(const std::string& z, const std::string& who) {
+  std::vector<std::array<double, 5>> out;
+  std::size_t a = 0;
+  while (a < z.size()) {
+    auto b = z.find(';', a);
+    if (b == std::string::npos) b = z.size();
+    std::array<double, 5> v{};
+    if (std::sscanf(z.substr(a, b - a).c_str(), "%lf,%lf,%lf,%lf,%lf", &v[0], &v[1], &v[2], &v[3], &v[4]) != 5)
+      throw engine::input_error(who + ": bad zone '" + z.substr(a, b - a) + "'");
+    out.push_back(v);
+    a = b + 1;
+  }
+  return out;
+}
 }  // namespace
 
 void register_solver_systems(engine::system_registry& r) {
@@ -87,20 +105,16 @@ void register_solver_systems(engine::system_registry& r) {
            s.eta = p.number("eta", 0.4);
            s.alpha = p.number("alpha", 0.9);
            s.min_depth = p.number("min_depth", 1e-4);
-           // zones: "x_min,x_max,y_min,y_max,ratio;..."
-           std::string z = p.text("zones", "");
-           std::size_t a = 0;
-           while (a < z.size()) {
-             auto b = z.find(';', a);
-             if (b == std::string::npos) b = z.size();
-             refinement_zone rz{};
-             if (std::sscanf(z.substr(a, b - a).c_str(), "%lf,%lf,%lf,%lf,%lf", &rz.x_min, &rz.x_max, &rz.y_min,
-                             &rz.y_max, &rz.area_ratio) != 5)
-               throw engine::input_error("particle_splitting: bad zone '" + z.substr(a, b - a) + "'");
-             s.zones.push_back(rz);
-             a = b + 1;
-           }
+           for (const auto& z : parse_zones(p.text("zones", ""), "particle_splitting"))
+             s.zones.push_back({z[0], z[1], z[2], z[3], z[4]});
            return std::make_unique<particle_splitting>(s, flag(p, "walls"));
+         }});
+  r.add({"particle_merging", "pairwise merging of small particles in merge zones (Vacondio et al. 2013)",
+         "builtin", [](const engine::parameters& p) {
+           merging_settings s;
+           for (const auto& z : parse_zones(p.text("merge_zones", ""), "particle_merging"))
+             s.zones.push_back({z[0], z[1], z[2], z[3], z[4]});
+           return std::make_unique<particle_merging>(s, flag(p, "walls"), flag(p, "splitting"));
          }});
   r.add({"wall_crossing_check", "counts fluid particles whose step crossed a wall (must stay 0)", "builtin",
          [](const engine::parameters&) { return std::make_unique<wall_crossing_check>(); }});
@@ -178,6 +192,19 @@ engine::pipeline simulation::make_pipeline(bool initialisation) {
     }
     p.set("zones", zones);
   }
+  const auto& mg = case_.merging;
+  const bool merge = mg.enabled && !initialisation;
+  if (merge) {
+    std::string zones;
+    char buf[160];
+    for (const auto& z : mg.zones) {
+      std::snprintf(buf, sizeof buf, "%.17g,%.17g,%.17g,%.17g,%.17g;", z.x_min, z.x_max, z.y_min, z.y_max,
+                    z.area_ratio);
+      zones += buf;
+    }
+    p.set("merge_zones", zones);
+    p.set("splitting", static_cast<std::int64_t>(split));
+  }
   engine::pipeline pl;
   std::vector<std::string> names;
   if (has_open_boundaries()) names.emplace_back("open_boundary_state");
@@ -188,6 +215,7 @@ engine::pipeline simulation::make_pipeline(bool initialisation) {
     for (const char* n : {"open_boundary_motion", "open_boundary_exchange"}) names.emplace_back(n);
   if (!initialisation && has_walls()) names.emplace_back("wall_crossing_check");
   if (split) names.emplace_back("particle_splitting");
+  if (merge) names.emplace_back("particle_merging");
   for (const char* n : {"cell_sort", "neighbour_search"}) names.emplace_back(n);
   if (has_bed()) names.emplace_back("bed_interpolation");
   names.emplace_back("depth_newton");
@@ -316,14 +344,20 @@ void simulation::initialise() {
   finish_setup();
   init_scheduler_->prepare(init_);
   init_scheduler_->run_step(world_);
-  if (case_.splitting.enabled) {
-    // Split trigger: ratio × the largest particle area after the initial density solve (scheme.md §4).
+  if (case_.splitting.enabled || case_.merging.enabled) {
+    // Split and merge triggers: ratio × the largest particle area after the initial density solve (§4).
     auto m = fluid.get<mass>();
     auto rho = fluid.get<density>();
     double amax = 0;
     for (std::size_t i = 0; i < fluid.size(); ++i) amax = std::max(amax, static_cast<double>(m[i] / rho[i]));
-    auto& node = step_.nodes()[step_.index_of("particle_splitting")];
-    static_cast<particle_splitting&>(*node.sys).settings().area_max0 = amax;
+    if (case_.splitting.enabled) {
+      auto& node = step_.nodes()[step_.index_of("particle_splitting")];
+      static_cast<particle_splitting&>(*node.sys).settings().area_max0 = amax;
+    }
+    if (case_.merging.enabled) {
+      auto& node = step_.nodes()[step_.index_of("particle_merging")];
+      static_cast<particle_merging&>(*node.sys).settings().area_max0 = amax;
+    }
   }
 }
 

@@ -22,25 +22,6 @@ void particle_splitting::declare(engine::access& a) const {
   if (walls_) a.read_resource(wall_segments_resource);
 }
 
-namespace {
-/// Whether the segment p -> q crosses any wall segment (proper intersection).
-bool crosses_wall(const std::vector<wall_line>& walls, double px, double py, double qx, double qy) {
-  auto cross = [](double ax, double ay, double bx, double by, double cx, double cy) {
-    return (bx - ax) * (cy - ay) - (by - ay) * (cx - ax);
-  };
-  for (const auto& w : walls) {
-    if (w.x0 == w.x1 && w.y0 == w.y1) {
-      if ((px - w.x0) * (qx - w.x0) <= 0) return true;
-      continue;
-    }
-    const double d1 = cross(w.x0, w.y0, w.x1, w.y1, px, py), d2 = cross(w.x0, w.y0, w.x1, w.y1, qx, qy);
-    const double d3 = cross(px, py, qx, qy, w.x0, w.y0), d4 = cross(px, py, qx, qy, w.x1, w.y1);
-    if (((d1 >= 0 && d2 <= 0) || (d1 <= 0 && d2 >= 0)) && ((d3 >= 0 && d4 <= 0) || (d3 <= 0 && d4 >= 0)))
-      return true;
-  }
-  return false;
-}
-}  // namespace
 
 void particle_splitting::attach(engine::world& w) {
   if (!w.has(split_families_resource)) w.emplace<std::vector<split_family>>(split_families_resource);
@@ -79,7 +60,7 @@ void particle_splitting::run(engine::step_context& ctx) {
       for (int k = 0; k < 6 && !blocked; ++k) {
         const double th = th0 + k * std::numbers::pi / 3;
         // Test a little beyond the daughter (its own support must not straddle the wall either).
-        blocked = crosses_wall(*walls, xP0, yP0, xP0 + 1.5 * reach0 * std::cos(th), yP0 + 1.5 * reach0 * std::sin(th));
+        blocked = segment_crosses_walls(*walls, xP0, yP0, xP0 + 1.5 * reach0 * std::cos(th), yP0 + 1.5 * reach0 * std::sin(th));
       }
       if (blocked) {
         ++skipped;

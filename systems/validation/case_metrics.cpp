@@ -83,11 +83,15 @@ void case_metrics::observe(simulation& sim, double t, bool final) {
     auto it = c.find("wall_crossings");
     values_["wall_crossings"] = it == c.end() ? 0.0 : it->second.total;
   }
-  if (case_.splitting.enabled) {
+  if (case_.splitting.enabled || case_.merging.enabled) {
     counts_.emplace_back(t, sim.fluid_count());
     const auto& c = sim.profiler().counters();
-    auto it = c.find("splits");
-    values_["splits_total"] = it == c.end() ? 0.0 : it->second.total;
+    auto total = [&](const char* name) {
+      auto it = c.find(name);
+      return it == c.end() ? 0.0 : it->second.total;
+    };
+    if (case_.splitting.enabled) values_["splits_total"] = total("splits");
+    if (case_.merging.enabled) values_["merges_total"] = total("merges");
     if (final && !out_dir_.empty()) {
       std::ofstream csv(csv_path("particle_count.csv"));
       csv << "time,particles\n";

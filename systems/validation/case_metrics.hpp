@@ -19,7 +19,8 @@
 ///    CSV rest_series.csv;
 ///  - with [[probe]]s: probe_<name>.csv (time, s, x, y, depth, surface, u, v at every output);
 ///  - with [[gauge]]s: gauges.csv (time, then <name>_depth, <name>_surface, <name>_u, <name>_v per gauge), the
-///    Shepard-interpolated values at each output; with [splitting]: splits_total and particle_count.csv;
+///    Shepard-interpolated values at each output; with [splitting]: splits_total, with [merging]:
+///    merges_total, and with either particle_count.csv;
 ///  - gauges (measured series): per gauge <name>_nmae (mean |c − e| over the measured samples in the run's
 ///    time span, c linearly interpolated from the outputs, divided by the measured peak), <name>_peak_error
 ///    ((max c − max e)/max e), <name>_arrival_error_s (first time the depth exceeds arrival_depth, computed −

@@ -74,3 +74,9 @@ swsph_case_test(channel_hump_short channel_hump/case.toml ARGS --set time.end=10
 swsph_case_test(channel_hump channel_hump/case.toml LABEL validation CHECKS
   "depth_max_rel_error<0.03" "depth_mean_rel_error<0.01" "discharge_mean_rel_error<0.02"
   "inlet_min_spacing_ratio>0.5" "wall_crossings<0.5" "mass_relative_drift<1e-12")
+
+# Particle merging downstream of the dbdb breach (the 0.005 m case file run at 0.015 m): merges happen, mass is
+# conserved to round-off, no particle crosses a wall.
+swsph_case_test(dbdb_merging_coarse dbdb/case_dx0.005_merging.toml
+  ARGS --set fluid[0].spacing=0.015 --set bed.spacing=0.015 --set time.end=0.8 CHECKS
+  "merges_total>100" "splits_total>0" "wall_crossings<0.5" "mass_relative_drift<1e-12")
