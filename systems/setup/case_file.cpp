@@ -302,6 +302,36 @@ void read_polyline(table_reader& t, const toml::table& tab, case_config& c) {
   for (auto& s : segs) c.walls.push_back(s);
 }
 
+/// The [[<table>.zone]] rectangles of [splitting] / [merging] (x, y, area_ratio defaulting to `ratio`).
+std::vector<splitting_config::zone> read_zones(table_reader& t, const toml::table& tab, const std::string& path,
+                                               const std::string& table, double ratio, bool two_d) {
+  std::vector<splitting_config::zone> zones;
+  t.mark("zone");
+  auto* node = tab.get("zone");
+  if (!node) return zones;
+  auto* arr = node->as_array();
+  if (!arr || !arr->is_array_of_tables()) t.fail("zone", "[[" + table + ".zone]] tables");
+  for (std::size_t z = 0; z < arr->size(); ++z) {
+    table_reader zt(path, table + ".zone[" + std::to_string(z) + "]", *(*arr)[z].as_table());
+    splitting_config::zone zone{};
+    auto x = zt.range("x");
+    if (!x) zt.fail("x", "an array [min, max] (the key is missing)");
+    std::tie(zone.x_min, zone.x_max) = *x;
+    if (two_d) {
+      auto y = zt.range("y");
+      if (!y) zt.fail("y", "an array [min, max] (the key is missing)");
+      std::tie(zone.y_min, zone.y_max) = *y;
+    } else {
+      zone.y_min = -1;
+      zone.y_max = 1;
+    }
+    zone.area_ratio = zt.positive("area_ratio", ratio);
+    zt.finish();
+    zones.push_back(zone);
+  }
+  return zones;
+}
+
 /// Reads an open-boundary series file: header "time" plus any of depth, velocity, discharge.
 void read_series(table_reader& t, const std::string& file, open_boundary_config& ob) {
   std::ifstream f(file);
@@ -786,29 +816,7 @@ case_config load_case_text(const std::string& source, const std::string& path,
     sp.alpha = t.positive("alpha", 0.9);
     sp.min_depth = read_nonneg(t, "min_depth", 1e-4);
     sp.area_ratio = t.positive("area_ratio", 0.9);
-    t.mark("zone");
-    if (auto* node = tab->get("zone")) {
-      auto* arr = node->as_array();
-      if (!arr || !arr->is_array_of_tables()) t.fail("zone", "[[splitting.zone]] tables");
-      for (std::size_t z = 0; z < arr->size(); ++z) {
-        table_reader zt(path, "splitting.zone[" + std::to_string(z) + "]", *(*arr)[z].as_table());
-        splitting_config::zone zone{};
-        auto x = zt.range("x");
-        if (!x) zt.fail("x", "an array [min, max] (the key is missing)");
-        std::tie(zone.x_min, zone.x_max) = *x;
-        if (two_d) {
-          auto y = zt.range("y");
-          if (!y) zt.fail("y", "an array [min, max] (the key is missing)");
-          std::tie(zone.y_min, zone.y_max) = *y;
-        } else {
-          zone.y_min = -1;
-          zone.y_max = 1;
-        }
-        zone.area_ratio = zt.positive("area_ratio", sp.area_ratio);
-        zt.finish();
-        sp.zones.push_back(zone);
-      }
-    }
+    sp.zones = read_zones(t, *tab, path, "splitting", sp.area_ratio, two_d);
     if (sp.zones.empty()) t.fail("zone", "at least one [[splitting.zone]]");
     t.finish();
   }
@@ -817,36 +825,16 @@ case_config load_case_text(const std::string& source, const std::string& path,
     auto& mg = c.merging;
     mg.enabled = true;
     mg.area_ratio = t.positive("area_ratio", 0.5);
-    t.mark("zone");
-    if (auto* node = tab->get("zone")) {
-      auto* arr = node->as_array();
-      if (!arr || !arr->is_array_of_tables()) t.fail("zone", "[[merging.zone]] tables");
-      for (std::size_t z = 0; z < arr->size(); ++z) {
-        const std::string zname = "merging.zone[" + std::to_string(z) + "]";
-        table_reader zt(path, zname, *(*arr)[z].as_table());
-        splitting_config::zone zone{};
-        auto x = zt.range("x");
-        if (!x) zt.fail("x", "an array [min, max] (the key is missing)");
-        std::tie(zone.x_min, zone.x_max) = *x;
-        if (two_d) {
-          auto y = zt.range("y");
-          if (!y) zt.fail("y", "an array [min, max] (the key is missing)");
-          std::tie(zone.y_min, zone.y_max) = *y;
-        } else {
-          zone.y_min = -1;
-          zone.y_max = 1;
-        }
-        zone.area_ratio = zt.positive("area_ratio", mg.area_ratio);
-        zt.finish();
-        for (std::size_t s = 0; s < c.splitting.zones.size(); ++s) {
-          const auto& sz = c.splitting.zones[s];
-          if (zone.x_min < sz.x_max && sz.x_min < zone.x_max && zone.y_min < sz.y_max && sz.y_min < zone.y_max)
-            zt.fail("x", "a zone that does not overlap splitting.zone[" + std::to_string(s) +
-                             "] (particles would be split and merged back)");
-        }
-        mg.zones.push_back(zone);
+    mg.zones = read_zones(t, *tab, path, "merging", mg.area_ratio, two_d);
+    for (std::size_t z = 0; z < mg.zones.size(); ++z)
+      for (std::size_t k = 0; k < c.splitting.zones.size(); ++k) {
+        const auto& zone = mg.zones[z];
+        const auto& sz = c.splitting.zones[k];
+        if (zone.x_min < sz.x_max && sz.x_min < zone.x_max && zone.y_min < sz.y_max && sz.y_min < zone.y_max)
+          throw input_error(path + ": key 'merging.zone[" + std::to_string(z) +
+                            "].x': expected a zone that does not overlap splitting.zone[" + std::to_string(k) +
+                            "] (particles would be split and merged back)");
       }
-    }
     if (mg.zones.empty()) t.fail("zone", "at least one [[merging.zone]]");
     t.finish();
   }

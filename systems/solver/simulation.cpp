@@ -44,7 +44,17 @@ namespace neighbours = components::neighbours;
 namespace {
 bool flag(const engine::parameters& p, const std::string& k) { return p.number(k, 0) != 0; }
 
-/// Zones passed as "x_min,x_max,y_min,y_max,ratio;..." (splitting and merging parameters).
+/// Zones passed as "x_min,x_max,y_min,y_max,ratio;..." (splitting and merging parameters) and back.
+std::string format_zones(const std::vector<splitting_config::zone>& zones) {
+  std::string out;
+  char buf[160];
+  for (const auto& z : zones) {
+    std::snprintf(buf, sizeof buf, "%.17g,%.17g,%.17g,%.17g,%.17g;", z.x_min, z.x_max, z.y_min, z.y_max,
+                  z.area_ratio);
+    out += buf;
+  }
+  return out;
+}
 std::vector<std::array<double, 5>> parse_zones(const std::string& z, const std::string& who) {
   std::vector<std::array<double, 5>> out;
   std::size_t a = 0;
@@ -183,26 +193,12 @@ engine::pipeline simulation::make_pipeline(bool initialisation) {
     p.set("eta", sp.eta);
     p.set("alpha", sp.alpha);
     p.set("min_depth", sp.min_depth);
-    std::string zones;
-    char buf[160];
-    for (const auto& z : sp.zones) {
-      std::snprintf(buf, sizeof buf, "%.17g,%.17g,%.17g,%.17g,%.17g;", z.x_min, z.x_max, z.y_min, z.y_max,
-                    z.area_ratio);
-      zones += buf;
-    }
-    p.set("zones", zones);
+    p.set("zones", format_zones(sp.zones));
   }
   const auto& mg = case_.merging;
   const bool merge = mg.enabled && !initialisation;
   if (merge) {
-    std::string zones;
-    char buf[160];
-    for (const auto& z : mg.zones) {
-      std::snprintf(buf, sizeof buf, "%.17g,%.17g,%.17g,%.17g,%.17g;", z.x_min, z.x_max, z.y_min, z.y_max,
-                    z.area_ratio);
-      zones += buf;
-    }
-    p.set("merge_zones", zones);
+    p.set("merge_zones", format_zones(mg.zones));
     p.set("splitting", static_cast<std::int64_t>(split));
   }
   engine::pipeline pl;
