@@ -137,7 +137,10 @@ std::string pipeline::dump_dot() const {
   os << "digraph swsph_pipeline {\n  rankdir=TB;\n  node [shape=box, fontname=\"monospace\"];\n";
   for (std::size_t k = 0; k < nodes_.size(); ++k) {
     const auto& s = *nodes_[k].sys;
-    os << "  n" << k << " [label=\"" << s.name() << "\\n[" << phase_name(s.phase()) << "]\""
+    std::string detail = s.detail();
+    std::erase(detail, '"');
+    os << "  n" << k << " [label=\"" << s.name() << "\\n[" << phase_name(s.phase()) << "]"
+       << (detail.empty() ? "" : "\\n" + detail) << "\""
        << (nodes_[k].acc.is_structural() ? ", style=filled, fillcolor=\"#ffe0a0\"" : "") << "];\n";
   }
   for (const auto& e : edges_) {
@@ -154,7 +157,9 @@ std::string pipeline::describe() const {
   std::size_t pos = 0;
   for (auto k : order_) {
     const auto& s = *nodes_[k].sys;
-    os << ++pos << ". " << s.name() << " [" << phase_name(s.phase()) << ", " << timing_group_name(s.group())
+    const std::string detail = s.detail();
+    os << ++pos << ". " << s.name() << (detail.empty() ? "" : " (" + detail + ")") << " [" << phase_name(s.phase())
+       << ", " << timing_group_name(s.group())
        << (nodes_[k].acc.is_structural() ? ", barrier" : "") << "]";
     if (!preds_[k].empty()) {
       os << " after ";

@@ -67,7 +67,8 @@ class pipeline {
   std::size_t index_of(const std::string& name) const;
   /// Whether a node of that name exists.
   bool contains(const std::string& name) const;
-  /// Graphviz DOT text; each edge labelled with the keys that caused it.
+  /// Graphviz DOT text: each node labelled with its name, phase and detail(), each edge with the keys that
+  /// caused it.
   std::string dump_dot() const;
   /// The resolved schedule as text, one line per system (logged at start-up).
   std::string describe() const;

@@ -25,6 +25,9 @@ class system {
   virtual engine::phase phase() const = 0;
   /// R/C/A column of the profiler table.
   virtual timing_group group() const { return timing_group::other; }
+  /// One line of configuration shown under the name in the DOT graph and the schedule (e.g. the stabiliser
+  /// of internal_forces); empty for most systems.
+  virtual std::string detail() const { return {}; }
   /// Declares reads, writes and structural changes.
   virtual void declare(access& a) const = 0;
   /// Creates the resources and columns it owns in `w` (called once before the first step).

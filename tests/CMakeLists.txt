@@ -5,6 +5,8 @@ target_link_libraries(swsph_test_main PUBLIC doctest::doctest swsph_options)
 
 swsph_add_test(test_particle_store engine/test_particle_store.cpp)
 swsph_add_test(test_pipeline engine/test_pipeline.cpp)
+swsph_add_test(test_pipeline_recipe engine/test_pipeline_recipe.cpp)
+swsph_add_test(test_system_registry engine/test_system_registry.cpp)
 swsph_add_test(test_cell_grid engine/test_cell_grid.cpp THREADS 1 2)
 swsph_add_test(test_schedulers engine/test_schedulers.cpp THREADS 1 2)
 swsph_add_test(test_profiler engine/test_profiler.cpp)
