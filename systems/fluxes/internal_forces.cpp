@@ -164,21 +164,31 @@ void internal_forces::run(engine::step_context& ctx) {
     wave_[i] = std::sqrt(st.gravity * f.d[i]) + std::sqrt(f.u[i] * f.u[i] + f.v[i] * f.v[i]);
     pcoef_[i] = dm / (safe_alpha(f.al[i], f.rho[i], dm, f.h[i] >= cap * f.h0[i]) * f.rho[i]);
   });
+  const stabiliser_kind stabiliser = choice_ ? choice_->stabiliser : st.stabiliser;
+  // Nothing reads the reconstruction without a stabiliser, so MUSCL is skipped there.
+  const bool muscl = (choice_ ? choice_->muscl : st.muscl) && stabiliser != stabiliser_kind::none;
   with_kernel(st.kernel, [&](auto kern) {
     using K = decltype(kern);
     auto go = [&](auto stab) {
       using S = decltype(stab);
-      if (st.muscl)
+      if (muscl)
         force_loop<K, S, true>(ctx.par(), f, ff, fv, vv, st, wave_, pcoef_, ax, ay, D);
       else
         force_loop<K, S, false>(ctx.par(), f, ff, fv, vv, st, wave_, pcoef_, ax, ay, D);
     };
-    switch (st.stabiliser) {
+    switch (stabiliser) {
       case stabiliser_kind::artificial_viscosity: go(artificial_viscosity{}); break;
       case stabiliser_kind::lax_friedrichs: go(lax_friedrichs{}); break;
       case stabiliser_kind::riemann: go(riemann_two_shocks{}); break;
+      case stabiliser_kind::none: go(no_stabiliser{}); break;
     }
   });
+}
+
+std::string internal_forces::detail() const {
+  if (!choice_) return {};
+  const bool muscl = choice_->muscl && choice_->stabiliser != stabiliser_kind::none;
+  return "stabiliser " + std::string(stabiliser_name(choice_->stabiliser)) + (muscl ? " + MUSCL" : "");
 }
 
 }  // namespace swsph::systems

@@ -20,20 +20,35 @@
 /// (un-reconstructed velocities) for every stabiliser (the Riemann build has sign errors there). Images are
 /// not reconstructed (their state is the particle's own). Ω = 1 for a particle whose h is at the cap of the
 /// depth solver or whose α is not positive (the grad-h factor assumes h = h(ρ)).
+/// Stabiliser and MUSCL: from solver/settings, unless the system was made with its own choice (registry
+/// parameters `stabiliser` = riemann | lax_friedrichs | artificial_viscosity | none and `muscl`, which the
+/// simulation always passes from the case; a custom pipeline may set `none`, the bare pressure term, with
+/// which MUSCL is skipped since nothing reads the reconstruction). detail() shows the choice.
 
+#include <optional>
 #include <vector>
 
 #include "engine/real.hpp"
 #include "engine/system.hpp"
+#include "systems/solver/solver_settings.hpp"
 
 namespace swsph::systems {
+
+/// A stabiliser and MUSCL choice made for one internal_forces system (instead of the settings').
+struct flux_choice {
+  stabiliser_kind stabiliser = stabiliser_kind::riemann;  ///< §11
+  bool muscl = true;                                      ///< MUSCL reconstruction (§10)
+};
 
 /// The internal-force system.
 class internal_forces final : public engine::system {
  public:
-  /// `walls`: whether a virtual set exists.
-  explicit internal_forces(bool walls) : walls_(walls) {}
+  /// `walls`: whether a virtual set exists; `choice`: its own stabiliser (default: solver/settings').
+  explicit internal_forces(bool walls, std::optional<flux_choice> choice = std::nullopt)
+      : walls_(walls), choice_(choice) {}
   std::string name() const override { return "internal_forces"; }
+  /// "stabiliser <name>[ + MUSCL]" for a system made with its own choice, else empty.
+  std::string detail() const override;
   engine::phase phase() const override { return engine::phase::fluxes; }
   engine::timing_group group() const override { return engine::timing_group::acceleration; }
   void declare(engine::access& a) const override;
@@ -41,6 +56,7 @@ class internal_forces final : public engine::system {
 
  private:
   bool walls_;
+  std::optional<flux_choice> choice_;
   std::vector<real> wave_, pcoef_;  // per-particle c + |u| and 1/(Ω ρ²), rebuilt each step
 };
 

@@ -1,7 +1,7 @@
 #pragma once
 /// \file stabilisers.hpp
-/// The three stabilisations of the seed as stateless evaluators (scheme.md §11), plugged into the one
-/// generic pair loop of `internal_forces`, and the MUSCL/minmod reconstruction (scheme.md §10).
+/// The three stabilisations of the seed (and `none`) as stateless evaluators (scheme.md §11), plugged into
+/// the one generic pair loop of `internal_forces`, and the MUSCL/minmod reconstruction (scheme.md §10).
 /// Each evaluator turns a pair state into the two pressure-like coefficients P̃_i, P̃_j of
 ///   a_i −= m_j [P̃_i ∇_iW(x_ij, h_i) + P̃_j ∇_iW(x_ij, h_j)]
 /// (units of P/ρ²: m⁴ kg⁻¹ s⁻²), so the same loop serves every stabiliser.
@@ -91,6 +91,15 @@ struct artificial_viscosity {
       pi = -k.av_alpha * s.c_bar * mu / (real(0.5) * (s.rho_i + s.rho_j));
     }
     return lax_friedrichs::pressure_plus(s, k, pi);
+  }
+};
+
+/// No stabilisation: the bare SPH pressure term P/(Ωρ²) with P = g ρ²/(2ρ_w) and Π = 0 (no dissipation at
+/// all; for custom pipelines that study what the stabilisers do).
+struct no_stabiliser {
+  static constexpr const char* name = "none";
+  pair_coefficients operator()(const pair_state& s, const flux_constants& k) const {
+    return lax_friedrichs::pressure_plus(s, k, 0);
   }
 };
 

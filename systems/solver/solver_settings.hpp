@@ -11,10 +11,12 @@
 
 namespace swsph::systems {
 
-/// The three stabilisations of the seed (scheme.md §11).
-enum class stabiliser_kind { artificial_viscosity, lax_friedrichs, riemann };
+/// The three stabilisations of the seed (scheme.md §11), and `none` (the bare SPH pressure term, no
+/// dissipation: a numerical experiment for custom pipelines, not accepted by case files).
+enum class stabiliser_kind { artificial_viscosity, lax_friedrichs, riemann, none };
 
-/// Parses "artificial_viscosity" | "lax_friedrichs" | "riemann"; throws std::invalid_argument listing them.
+/// Parses "artificial_viscosity" | "lax_friedrichs" | "riemann" | "none"; throws std::invalid_argument
+/// listing them.
 stabiliser_kind stabiliser_from_name(std::string_view name);
 /// Name of a stabiliser.
 std::string_view stabiliser_name(stabiliser_kind k);

@@ -1,5 +1,6 @@
 // Proves that internal_forces (scheme.md §11) conserves total momentum to round-off on a random cloud for every
-// stabiliser with and without MUSCL, that the two-shocks solver gives p* = P for equal states at rest and
+// stabiliser (none included) with and without MUSCL, that a system made with its own stabiliser ignores the
+// settings' and that `none` is the bare pressure term, that the two-shocks solver gives p* = P for equal states at rest and
 // p* > P for approaching ones (Appendix A.7), and that still water next to a straight wall of mirror images
 // (§15) has a first-row depth within 1 % of the interior and a nearly balanced first-row force (Appendix A.4),
 // under every backend.
@@ -24,7 +25,47 @@ namespace {
 
 using systems::stabiliser_kind;
 constexpr stabiliser_kind all_stabilisers[] = {stabiliser_kind::artificial_viscosity,
-                                               stabiliser_kind::lax_friedrichs, stabiliser_kind::riemann};
+                                               stabiliser_kind::lax_friedrichs, stabiliser_kind::riemann,
+                                               stabiliser_kind::none};
+
+/// A random cloud: n particles in [0,1]², h log-uniform in [0.04, 0.09], random masses, depths in [1, 3] m,
+/// velocities in [−1, 1]² m/s.
+struct cloud {
+  std::vector<real> x, y, h, m, d, u, v;
+};
+cloud random_cloud(std::size_t n, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> u01(0, 1), u11(-1, 1);
+  cloud c;
+  for (std::size_t i = 0; i < n; ++i) {
+    c.x.push_back(static_cast<real>(u01(rng)));
+    c.y.push_back(static_cast<real>(u01(rng)));
+    c.h.push_back(static_cast<real>(0.04 * std::pow(0.09 / 0.04, u01(rng))));
+    c.d.push_back(static_cast<real>(1 + 2 * u01(rng)));
+    c.m.push_back(static_cast<real>(1000 * c.d.back() * (0.5 + u01(rng)) * 0.05 * 0.05));
+    c.u.push_back(static_cast<real>(u11(rng)));
+    c.v.push_back(static_cast<real>(u11(rng)));
+  }
+  return c;
+}
+
+/// A world holding the cloud as its fluid (ρ = ρw d) with settings `st`.
+engine::particle_store& put_cloud(engine::world& w, const cloud& c, const systems::solver_settings& st) {
+  test::put_settings(w, st);
+  auto& f = test::add_fluid(w, c.x.size());
+  std::copy(c.x.begin(), c.x.end(), f.get<position_x>().begin());
+  std::copy(c.y.begin(), c.y.end(), f.get<position_y>().begin());
+  std::copy(c.h.begin(), c.h.end(), f.get<smoothing_length>().begin());
+  std::copy(c.h.begin(), c.h.end(), f.get<reference_smoothing_length>().begin());
+  std::copy(c.m.begin(), c.m.end(), f.get<mass>().begin());
+  std::copy(c.m.begin(), c.m.end(), f.get<reference_mass>().begin());
+  std::copy(c.d.begin(), c.d.end(), f.get<depth>().begin());
+  std::copy(c.u.begin(), c.u.end(), f.get<velocity_x>().begin());
+  std::copy(c.v.begin(), c.v.end(), f.get<velocity_y>().begin());
+  auto rho = f.get<density>();
+  for (std::size_t i = 0; i < c.x.size(); ++i) rho[i] = st.water_density * c.d[i];
+  return f;
+}
 
 /// Runs the state pass (search, optionally depth, then α/L/gradients) and then the force pass on `w`.
 void state_pass(engine::world& w, engine::backend_kind b, int threads, bool walls, bool with_depth) {
@@ -36,9 +77,10 @@ void state_pass(engine::world& w, engine::backend_kind b, int threads, bool wall
   test::run_pipeline(w, p, b, threads);
 }
 
-void force_pass(engine::world& w, engine::backend_kind b, int threads, bool walls) {
+void force_pass(engine::world& w, engine::backend_kind b, int threads, bool walls,
+                std::optional<systems::flux_choice> choice = std::nullopt) {
   engine::pipeline p;
-  p.emplace<systems::internal_forces>(walls);
+  p.emplace<systems::internal_forces>(walls, choice);
   test::run_pipeline(w, p, b, threads);
 }
 
@@ -49,18 +91,7 @@ TEST_CASE("total momentum is conserved to round-off for every stabiliser, with a
   // velocities in [−1, 1]² m/s); α and the MUSCL gradients from the gradients system. Pairs are evaluated
   // from both sides with the same symmetric coefficients, so |Σ m_i a_i| ≤ 1e-13·Σ m_i|a_i| [float: 1e-5].
   const std::size_t n = 400;
-  std::mt19937 rng(41);
-  std::uniform_real_distribution<double> u01(0, 1), u11(-1, 1);
-  std::vector<real> px(n), py(n), ph(n), pm(n), pd(n), pu(n), pv(n);
-  for (std::size_t i = 0; i < n; ++i) {
-    px[i] = static_cast<real>(u01(rng));
-    py[i] = static_cast<real>(u01(rng));
-    ph[i] = static_cast<real>(0.04 * std::pow(0.09 / 0.04, u01(rng)));
-    pd[i] = static_cast<real>(1 + 2 * u01(rng));
-    pm[i] = static_cast<real>(1000 * pd[i] * (0.5 + u01(rng)) * 0.05 * 0.05);
-    pu[i] = static_cast<real>(u11(rng));
-    pv[i] = static_cast<real>(u11(rng));
-  }
+  const cloud c = random_cloud(n, 41);
   const double tol = sizeof(real) == 8 ? 1e-13 : 1e-5;
   double worst = 0;
   for (auto [backend, threads] : test::all_runs()) {
@@ -75,27 +106,15 @@ TEST_CASE("total momentum is conserved to round-off for every stabiliser, with a
         st.stabiliser = stab;
         st.muscl = muscl;
         st.epsilon = real(0.1 * 0.09);
-        test::put_settings(w, st);
-        auto& f = test::add_fluid(w, n);
-        std::copy(px.begin(), px.end(), f.get<position_x>().begin());
-        std::copy(py.begin(), py.end(), f.get<position_y>().begin());
-        std::copy(ph.begin(), ph.end(), f.get<smoothing_length>().begin());
-        std::copy(ph.begin(), ph.end(), f.get<reference_smoothing_length>().begin());
-        std::copy(pm.begin(), pm.end(), f.get<mass>().begin());
-        std::copy(pm.begin(), pm.end(), f.get<reference_mass>().begin());
-        std::copy(pd.begin(), pd.end(), f.get<depth>().begin());
-        std::copy(pu.begin(), pu.end(), f.get<velocity_x>().begin());
-        std::copy(pv.begin(), pv.end(), f.get<velocity_y>().begin());
-        auto rho = f.get<density>();
-        for (std::size_t i = 0; i < n; ++i) rho[i] = st.water_density * pd[i];
+        auto& f = put_cloud(w, c, st);
         state_pass(w, backend, threads, false, false);
         force_pass(w, backend, threads, false);
         auto ax = f.get<internal_accel_x>(), ay = f.get<internal_accel_y>();
         double sx = 0, sy = 0, sabs = 0;
         for (std::size_t i = 0; i < n; ++i) {
-          sx += double(pm[i]) * ax[i];
-          sy += double(pm[i]) * ay[i];
-          sabs += double(pm[i]) * std::hypot(double(ax[i]), double(ay[i]));
+          sx += double(c.m[i]) * ax[i];
+          sy += double(c.m[i]) * ay[i];
+          sabs += double(c.m[i]) * std::hypot(double(ax[i]), double(ay[i]));
           REQUIRE(std::isfinite(ax[i]));
         }
         CHECK(sabs > 0);
@@ -105,6 +124,52 @@ TEST_CASE("total momentum is conserved to round-off for every stabiliser, with a
       }
   }
   MESSAGE("worst |sum m a| / sum m|a| over stabilisers, MUSCL on/off, backends: " << worst);
+}
+
+TEST_CASE("a system's own stabiliser overrides the settings; none is the bare pressure term") {
+  // Random cloud of 300 particles with MUSCL gradients. (1) internal_forces made with its own choice
+  // (Lax-Friedrichs + MUSCL) while the settings say Riemann gives bitwise the result of settings that say
+  // Lax-Friedrichs + MUSCL. (2) `none`: with every velocity set to 0 Lax-Friedrichs has Π = 0, so its
+  // acceleration is the bare pressure term, which `none` must give bitwise on the moving cloud (pressures do
+  // not depend on u); the continuity rate of `none` is the moving cloud's (the same D for every stabiliser).
+  const cloud c = random_cloud(300, 7);
+  auto run = [&](engine::backend_kind backend, int threads, systems::stabiliser_kind in_settings,
+                 std::optional<systems::flux_choice> choice, bool at_rest) {
+    engine::world w;
+    systems::solver_settings st;
+    st.stabiliser = in_settings;
+    st.epsilon = real(0.1 * 0.09);
+    auto& f = put_cloud(w, c, st);
+    state_pass(w, backend, threads, false, false);
+    if (at_rest) {
+      std::fill(f.get<velocity_x>().begin(), f.get<velocity_x>().end(), real(0));
+      std::fill(f.get<velocity_y>().begin(), f.get<velocity_y>().end(), real(0));
+    }
+    force_pass(w, backend, threads, false, choice);
+    const auto ax = f.get<internal_accel_x>(), ay = f.get<internal_accel_y>(), D = f.get<continuity_rate>();
+    return std::vector<std::vector<real>>{{ax.begin(), ax.end()}, {ay.begin(), ay.end()}, {D.begin(), D.end()}};
+  };
+  using systems::flux_choice;
+  for (auto [backend, threads] : test::all_runs()) {
+    CAPTURE(engine::backend_name(backend));
+    CAPTURE(threads);
+    const auto own = run(backend, threads, stabiliser_kind::riemann, flux_choice{stabiliser_kind::lax_friedrichs, true},
+                         false);
+    const auto set = run(backend, threads, stabiliser_kind::lax_friedrichs, std::nullopt, false);
+    CHECK(own == set);
+    const auto riemann = run(backend, threads, stabiliser_kind::riemann, std::nullopt, false);
+    CHECK(own[0] != riemann[0]);  // the override did change something
+    const auto none = run(backend, threads, stabiliser_kind::riemann, flux_choice{stabiliser_kind::none, true}, false);
+    const auto lf_rest = run(backend, threads, stabiliser_kind::lax_friedrichs, std::nullopt, true);
+    CHECK(none[0] == lf_rest[0]);
+    CHECK(none[1] == lf_rest[1]);
+    CHECK(none[2] == riemann[2]);
+    CHECK(none[0] != set[0]);
+  }
+  CHECK(systems::internal_forces(false, flux_choice{stabiliser_kind::none, true}).detail() == "stabiliser none");
+  CHECK(systems::internal_forces(false, flux_choice{stabiliser_kind::riemann, true}).detail() ==
+        "stabiliser riemann + MUSCL");
+  CHECK(systems::internal_forces(false).detail().empty());
 }
 
 TEST_CASE("two-shocks Riemann solver: equal states at rest give p* = P, approaching states p* > P") {
