@@ -45,6 +45,7 @@ include(cmake/swsph_helpers.cmake)
 
 add_subdirectory(engine)
 add_subdirectory(systems)
+swsph_plugin_list()  # every plug-in is known now (systems/plugins): generate their registration for apps/tests
 add_subdirectory(apps)
 
 if(SWSPH_BUILD_TESTS)

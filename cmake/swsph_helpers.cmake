@@ -19,9 +19,34 @@ function(swsph_add_test name source)
   endforeach()
 endfunction()
 
-# swsph_add_plugin(NAME sources...): a plug-in library linked into the systems registry.
+# swsph_add_plugin(NAME sources...): a plug-in library swsph_plugin_NAME; its namespace swsph::plugins::NAME
+# must define register_plugin(engine::system_registry&), which swsph_plugin_list() calls from the generated list.
 function(swsph_add_plugin name)
   add_library(swsph_plugin_${name} STATIC ${ARGN})
   target_link_libraries(swsph_plugin_${name} PUBLIC swsph_engine)
   set_property(GLOBAL APPEND PROPERTY SWSPH_PLUGINS ${name})
+endfunction()
+
+# swsph_plugin_list(): called once every plug-in has been added (after systems/, before apps/ and tests/).
+# Generates <build>/generated/plugin_list.cpp, whose register_builtin_plugins() (systems/plugins/plugin_list.hpp)
+# calls swsph::plugins::<name>::register_plugin for every plug-in in SWSPH_PLUGINS, and builds it into the
+# library swsph_plugins (linked by the apps and the tests), so adding a plug-in edits no engine or app file.
+function(swsph_plugin_list)
+  get_property(plugins GLOBAL PROPERTY SWSPH_PLUGINS)
+  set(SWSPH_PLUGIN_DECLARATIONS "")
+  set(SWSPH_PLUGIN_CALLS "")
+  foreach(p IN LISTS plugins)
+    string(APPEND SWSPH_PLUGIN_DECLARATIONS
+           "namespace swsph::plugins::${p} {\nvoid register_plugin(engine::system_registry& r);\n}\n")
+    string(APPEND SWSPH_PLUGIN_CALLS "  ${p}::register_plugin(r);\n")
+  endforeach()
+  set(generated ${CMAKE_BINARY_DIR}/generated/plugin_list.cpp)
+  configure_file(${PROJECT_SOURCE_DIR}/systems/plugins/plugin_list.cpp.in ${generated} @ONLY)
+  add_library(swsph_plugins STATIC ${generated})
+  target_link_libraries(swsph_plugins PUBLIC swsph_systems)
+  foreach(p IN LISTS plugins)
+    target_link_libraries(swsph_plugins PUBLIC swsph_plugin_${p})
+  endforeach()
+  list(JOIN plugins ", " shown)
+  message(STATUS "swsph plug-ins: ${shown}")
 endfunction()

@@ -1,3 +1,3 @@
 add_executable(swsph main.cpp case_benchmark.cpp search_benchmark.cpp)
-target_link_libraries(swsph PRIVATE swsph_systems CLI11::CLI11 spdlog::spdlog)
+target_link_libraries(swsph PRIVATE swsph_plugins CLI11::CLI11 spdlog::spdlog)
 set_target_properties(swsph PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/apps)

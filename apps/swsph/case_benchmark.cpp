@@ -15,6 +15,7 @@
 
 #include "engine/error.hpp"
 #include "engine/real.hpp"
+#include "systems/plugins/plugin_list.hpp"
 #include "systems/solver/simulation.hpp"
 
 namespace swsph::apps {
@@ -45,6 +46,7 @@ int run_case_benchmark(const case_benchmark_options& o) {
   const auto cfg = systems::load_case(o.case_path, o.overrides);
   engine::system_registry reg;
   systems::register_solver_systems(reg);
+  plugins::register_builtin_plugins(reg);
   std::vector<result> results;
   for (auto b : o.backends)
     for (int t : o.threads) {

@@ -1,7 +1,7 @@
 /// \file main.cpp
 /// `swsph`: run a case, describe the build, benchmark the neighbour search.
 ///   swsph run CASE [--out DIR] [--threads N] [--backend serial|openmp|tbb] [--set k=v]... [--quiet]
-///   swsph info [--case CASE]
+///   swsph info [--case CASE]   (build, backends, registered systems and plug-ins)
 ///   swsph bench-search [--sizes 1e4,1e5,1e6] [--threads 1,2] [--backend openmp,tbb] [--out FILE]
 /// Bad input (missing case, unknown backend, --threads 0, malformed case) -> message naming it, exit 2.
 /// A run that reaches an invalid state (NaN) -> message naming particle, step and time, outputs kept, exit 3.
@@ -29,6 +29,7 @@
 #include "engine/profiler.hpp"
 #include "engine/real.hpp"
 #include "engine/scheduler.hpp"
+#include "systems/plugins/plugin_list.hpp"
 #include "systems/setup/initial_particles.hpp"
 #include "systems/solver/simulation.hpp"
 #include "systems/validation/case_metrics.hpp"
@@ -132,6 +133,7 @@ int cmd_run(run_options ro, const common_options& o) {
   }
   engine::system_registry reg;
   systems::register_solver_systems(reg);
+  plugins::register_builtin_plugins(reg);
   systems::simulation sim(cfg, backend, threads, reg);
   double mass0 = 0;
   if (ro.restart.empty()) {
@@ -301,9 +303,19 @@ int cmd_info(const std::string& case_path) {
               TBB_VERSION_STRING, std::thread::hardware_concurrency());
   engine::system_registry reg;
   systems::register_solver_systems(reg);
+  plugins::register_builtin_plugins(reg);
   std::printf("registered systems:\n");
   for (const auto* e : reg.entries())
     std::printf("  %-20s [%s] %s\n", e->name.c_str(), e->origin.c_str(), e->description.c_str());
+  std::printf("plug-ins (enable with plugins = [\"name\"] in a case, keys in [plugin.name]):\n");
+  for (const auto* p : reg.plugins()) {
+    std::string systems;
+    for (const auto& s : p->systems) systems += (systems.empty() ? "" : ", ") + s;
+    std::printf("  %-20s %s\n    systems: %s\n", p->name.c_str(), p->description.c_str(), systems.c_str());
+    for (const auto& k : p->keys)
+      std::printf("    %-18s %s: %s\n", k.name.c_str(), std::string(engine::parameter_kind_name(k.kind)).c_str(),
+                  k.description.c_str());
+  }
   if (case_path.empty()) {
     std::printf("(give --case CASE for the schedule and DOT graph of a case)\n");
     return 0;

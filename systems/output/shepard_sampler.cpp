@@ -34,9 +34,9 @@ void shepard_sampler::build(engine::parallel& par, std::span<const real> x, std:
   bins_.build(x, y, support * h_max, par, "Shepard sampling");
 }
 
-shepard_sampler::sums shepard_sampler::at(double px, double py) const {
-  sums s;
-  if (x_.empty()) return s;
+template <class F>
+void shepard_sampler::visit(double px, double py, F&& f) const {
+  if (x_.empty()) return;
   const double kappa = support_;
   with_kernel(kernel_, [&](auto kern) {
     bins_.for_each_candidate(static_cast<real>(px), static_cast<real>(py), [&](std::uint32_t j) {
@@ -47,13 +47,27 @@ shepard_sampler::sums shepard_sampler::at(double px, double py) const {
       if (r2 >= radius * radius) return;
       const double w = static_cast<double>(kern.w(static_cast<real>(std::sqrt(r2)), h_[j], dim_)) *
                        static_cast<double>(m_[j]) / static_cast<double>(rho_[j]);
-      s.weight += w;
-      s.depth += w * static_cast<double>(d_[j]);
-      s.u += w * static_cast<double>(u_[j]);
-      s.v += w * static_cast<double>(v_[j]);
+      f(j, w);
     });
   });
+}
+
+shepard_sampler::sums shepard_sampler::at(double px, double py) const {
+  sums s;
+  visit(px, py, [&](std::uint32_t j, double w) {
+    s.weight += w;
+    s.depth += w * static_cast<double>(d_[j]);
+    s.u += w * static_cast<double>(u_[j]);
+    s.v += w * static_cast<double>(v_[j]);
+  });
   return s;
+}
+
+double shepard_sampler::weighted(double px, double py, std::span<const real> values) const {
+  if (values.size() != x_.size()) throw std::invalid_argument("shepard_sampler: column of another length");
+  double sum = 0;
+  visit(px, py, [&](std::uint32_t j, double w) { sum += w * static_cast<double>(values[j]); });
+  return sum;
 }
 
 }  // namespace swsph::systems

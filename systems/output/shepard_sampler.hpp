@@ -27,10 +27,15 @@ class shepard_sampler {
              std::span<const real> u, std::span<const real> v, kernel_kind kernel, real support, int dim);
   /// The sums at (px, py); particles with density <= 0 are ignored.
   sums at(double px, double py) const;
+  /// Σ V W φ at (px, py) for a column φ of the binned particles (same rows; divide by at().weight).
+  double weighted(double px, double py, std::span<const real> values) const;
   /// Whether build() saw no particle.
   bool empty() const { return x_.empty(); }
 
  private:
+  /// Calls f(j, V_j W) for every particle j that reaches (px, py).
+  template <class F>
+  void visit(double px, double py, F&& f) const;
   std::span<const real> x_, y_, h_, m_, rho_, d_, u_, v_;
   kernel_kind kernel_ = kernel_kind::cubic_spline;
   real support_ = 2;

@@ -240,6 +240,80 @@ std::pair<double, double> read_point(table_reader& t, const std::string& k) {
   return {(*v)[0], (*v)[1]};
 }
 
+/// A snake_case name (a-z, 0-9, _), as gauges, probes and plug-ins are named.
+bool snake_case(const std::string& s) {
+  return !s.empty() && s.find_first_not_of("abcdefghijklmnopqrstuvwxyz0123456789_") == std::string::npos;
+}
+
+/// An array of strings (`what` names its elements in messages).
+std::vector<std::string> read_strings(table_reader& t, const toml::table& tab, const std::string& k,
+                                      const std::string& what) {
+  t.mark(k);
+  std::vector<std::string> out;
+  auto* node = tab.get(k);
+  if (!node) return out;
+  auto* arr = node->as_array();
+  if (!arr) t.fail(k, "an array of " + what + " (strings), got " + table_reader::type_name(*node));
+  for (const auto& e : *arr) {
+    auto s = e.value_exact<std::string>();
+    if (!s) t.fail(k, "an array of " + what + " (strings)");
+    out.push_back(*s);
+  }
+  return out;
+}
+
+/// `plugins = [...]` and the [plugin.<name>] tables: names are snake_case and unique, every table belongs to
+/// an enabled plug-in, and values become parameters (which keys each plug-in accepts is checked later,
+/// against the registry).
+void read_plugins(table_reader& top, const toml::table& root, const std::string& path, case_config& c) {
+  c.plugins = read_strings(top, root, "plugins", "plug-in names");
+  for (std::size_t k = 0; k < c.plugins.size(); ++k) {
+    const auto& name = c.plugins[k];
+    if (!snake_case(name)) top.fail("plugins", "snake_case plug-in names (a-z, 0-9, _), got '" + name + "'");
+    for (std::size_t j = 0; j < k; ++j)
+      if (c.plugins[j] == name) top.fail("plugins", "each plug-in once, but '" + name + "' is listed twice");
+    c.plugin_parameters[name].set_source(path, "plugin." + name + ".");
+  }
+  top.mark("plugin");
+  auto* node = root.get("plugin");
+  if (!node) return;
+  auto* tab = node->as_table();
+  if (!tab) top.fail("plugin", "[plugin.<name>] tables");
+  for (const auto& [key, sub] : *tab) {
+    const std::string name(key.str());
+    const std::string where = path + ": key 'plugin." + name + "'";
+    auto* pt = sub.as_table();
+    if (!pt) throw input_error(where + ": expected a table [plugin." + name + "]");
+    auto it = c.plugin_parameters.find(name);
+    if (it == c.plugin_parameters.end())
+      throw input_error(where + ": plug-in '" + name + "' is not enabled (add it to plugins = [...])");
+    auto& p = it->second;
+    for (const auto& [vkey, v] : *pt) {
+      const std::string k(vkey.str());
+      if (auto b = v.value_exact<bool>()) {
+        p.set(k, *b);
+      } else if (auto i = v.value_exact<std::int64_t>()) {
+        p.set(k, *i);
+      } else if (auto d = v.value_exact<double>()) {
+        if (!std::isfinite(*d)) p.fail(k, "a finite number");
+        p.set(k, *d);
+      } else if (auto s = v.value_exact<std::string>()) {
+        p.set(k, *s);
+      } else if (auto* arr = v.as_array()) {
+        std::vector<double> nums;
+        for (const auto& e : *arr) {
+          auto x = e.value<double>();
+          if (!x || !std::isfinite(*x)) p.fail(k, "an array of finite numbers");
+          nums.push_back(*x);
+        }
+        p.set(k, std::move(nums));
+      } else {
+        p.fail(k, "true or false, a number, a string or an array of numbers, got " + table_reader::type_name(v));
+      }
+    }
+  }
+}
+
 /// A polyline wall: points = [[x, y], ...], fluid_side = "left" | "right" (of the direction of travel),
 /// closed (bool), spacing, extend_start / extend_end (open ends). Each segment gets its normal towards the
 /// fluid; at every interior vertex whose corner is concave seen from the fluid (interior angle <= 180 deg,
@@ -604,6 +678,14 @@ case_config load_case_text(const std::string& source, const std::string& path,
     }
     o.raster_cell = read_nonneg(t, "raster_cell", 0.0);
     if (o.raster_cell > 0 && !two_d) t.fail("raster_cell", "0 in a 1-D case (rasters are 2-D)");
+    o.gauge_columns = read_strings(t, *tab, "gauge_columns", "fluid column names");
+    for (std::size_t k = 0; k < o.gauge_columns.size(); ++k) {
+      if (o.gauge_columns[k] == "depth")
+        t.fail("gauge_columns", "columns other than depth (every gauge writes <gauge>_depth already)");
+      for (std::size_t j = 0; j < k; ++j)
+        if (o.gauge_columns[j] == o.gauge_columns[k])
+          t.fail("gauge_columns", "each column once, but '" + o.gauge_columns[k] + "' is listed twice");
+    }
     t.finish();
   }
   if (auto* tab = section("splitting", false)) {
@@ -645,7 +727,7 @@ case_config load_case_text(const std::string& source, const std::string& path,
       table_reader t(path, "gauge[" + std::to_string(g) + "]", *(*arr)[g].as_table());
       gauge_config gc;
       gc.name = t.text("name").value_or("");
-      if (gc.name.empty() || gc.name.find_first_not_of("abcdefghijklmnopqrstuvwxyz0123456789_") != std::string::npos)
+      if (!snake_case(gc.name))
         t.fail("name", "a snake_case name (a-z, 0-9, _)");
       gc.x = t.required_number("x", "the gauge x in m");
       gc.y = two_d ? t.required_number("y", "the gauge y in m") : 0.0;
@@ -659,7 +741,7 @@ case_config load_case_text(const std::string& source, const std::string& path,
       table_reader t(path, "probe[" + std::to_string(k) + "]", *(*arr)[k].as_table());
       probe_config pc;
       pc.name = t.text("name").value_or("");
-      if (pc.name.empty() || pc.name.find_first_not_of("abcdefghijklmnopqrstuvwxyz0123456789_") != std::string::npos)
+      if (!snake_case(pc.name))
         t.fail("name", "a snake_case name (a-z, 0-9, _)");
       if (two_d) {
         std::tie(pc.x0, pc.y0) = read_point(t, "start");
@@ -680,6 +762,9 @@ case_config load_case_text(const std::string& source, const std::string& path,
   }
   if (c.reference.type == "gauges" && c.gauges.empty())
     throw input_error(path + ": [reference] type = \"gauges\" needs [[gauge]] tables");
+  if (!c.output.gauge_columns.empty() && c.gauges.empty())
+    throw input_error(path + ": key 'output.gauge_columns': expected [[gauge]] tables to sample the columns at");
+  read_plugins(top, root, path, c);
   // Consistency checks across tables.
   const double ex = 1e-9 * std::max({1.0, std::abs(c.x_max - c.x_min), std::abs(c.y_max - c.y_min)});
   auto inside = [&](double x, double y) {

@@ -36,7 +36,13 @@
 ///                probe_<name>.csv (time, s, x, y, depth, surface, u, v) at every output
 ///   [output]     vtu (true), vtu_times (default every output), columns (fluid columns to write; [] = all),
 ///                walls (false: also write the virtual particles once), raster_cell (m, 2-D; 0 = none:
-///                depth/speed at each VTU time and max depth/speed over all outputs as ESRI .asc)
+///                depth/speed at each VTU time and max depth/speed over all outputs as ESRI .asc),
+///                gauge_columns (fluid columns but depth, e.g. a plug-in's, sampled at every [[gauge]]: a column
+///                <gauge>_<column> in gauges.csv; needs [[gauge]] tables)
+///   plugins      (top level) = ["name", ...]: plug-ins whose systems join the step pipeline, in this order
+///   [plugin.<name>]  that plug-in's keys (booleans, integers, numbers, strings or arrays of numbers), handed
+///                to its systems as parameters; the plug-in must be in `plugins`. Which keys a plug-in
+///                accepts and their types are checked against the system registry by the simulation.
 ///   [reference]  type = none | ritter | stoker | lake_at_rest | thacker | gauges; gauges: file (CSV with
 ///                time_s and <name>_m columns, relative to the case), arrival_depth (0.005 m);
 ///                ritter/stoker: dam (x0), depth_left,
@@ -45,9 +51,12 @@
 /// Command-line overrides `--set table.key=value` are applied before validation (value parsed as TOML,
 /// or taken as a string when it is not valid TOML).
 
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
+
+#include "engine/system_registry.hpp"
 
 namespace swsph::systems {
 
@@ -120,6 +129,7 @@ struct output_config {
                                       "bed_elevation", "smoothing_length", "mass", "density"};  ///< fluid columns
   bool walls = false;               ///< also write virtual.vtu (once)
   double raster_cell = 0;           ///< 2-D: ESRI ASCII rasters with this cell (0: none)
+  std::vector<std::string> gauge_columns;  ///< extra fluid columns sampled at every gauge
 };
 
 /// A probe line: depth, surface and velocity at evenly spaced points between two ends, at every output.
@@ -167,6 +177,10 @@ struct case_config {
   std::vector<gauge_config> gauges;     ///< point gauges
   output_config output;                 ///< field output
   std::vector<probe_config> probes;     ///< probe lines
+  std::vector<std::string> plugins;     ///< enabled plug-ins, in order
+  /// [plugin.<name>] tables of the enabled plug-ins (an empty table for one without), each with its source
+  /// set to this file and the prefix "plugin.<name>." so errors name the key.
+  std::map<std::string, engine::parameters> plugin_parameters;
 };
 
 /// Reads and validates `path` with `overrides` ("table.key=value"); throws engine::input_error.

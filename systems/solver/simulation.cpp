@@ -65,7 +65,20 @@ void register_solver_systems(engine::system_registry& r) {
   r.add({"gradients", "alpha, correction matrix, corrected gradients of u, v, d (seed eq. 13)", "builtin",
          [](const engine::parameters& p) { return std::make_unique<gradients>(flag(p, "walls")); }});
   r.add({"internal_forces", "momentum and continuity with AV / LF / two-shocks Riemann + MUSCL (eq. 7-8)",
-         "builtin", [](const engine::parameters& p) { return std::make_unique<internal_forces>(flag(p, "walls")); }});
+         "builtin", [](const engine::parameters& p) {
+           // Without "stabiliser" the system follows solver/settings; with it, its own choice (custom pipelines).
+           std::optional<flux_choice> choice;
+           if (p.has("stabiliser")) {
+             choice = flux_choice{};
+             try {
+               choice->stabiliser = stabiliser_from_name(p.text("stabiliser", ""));
+             } catch (const std::invalid_argument& e) {
+               p.fail("stabiliser", std::string("a stabiliser name: ") + e.what());
+             }
+             choice->muscl = p.flag("muscl", true);
+           }
+           return std::make_unique<internal_forces>(flag(p, "walls"), choice);
+         }});
   r.add({"bed_sources", "slope, curvature and Manning friction (seed eq. 4)", "builtin",
          [](const engine::parameters& p) { return std::make_unique<bed_sources>(flag(p, "bed_data")); }});
   r.add({"cfl_timestep", "CFL time step with wall limit, landing on output times (seed eq. 10)", "builtin",
@@ -128,9 +141,22 @@ simulation::simulation(case_config c, engine::backend_kind backend, int threads,
   scheduler_ = engine::make_scheduler(backend, threads);
   init_scheduler_ = engine::make_scheduler(backend, threads);
   world_.emplace<solver_settings>(std::string(settings_resource), settings_from_case(case_));
+  validate_plugins(case_, registry_);
 }
 
-engine::pipeline simulation::make_pipeline(bool initialisation) {
+void validate_plugins(const case_config& c, const engine::system_registry& registry) {
+  for (const auto& name : c.plugins) {
+    const engine::plugin_entry* entry = nullptr;
+    try {
+      entry = &registry.find_plugin(name);
+    } catch (const engine::input_error& e) {
+      throw engine::input_error(c.path + ": key 'plugins': " + e.what());
+    }
+    entry->check(c.plugin_parameters.at(name));
+  }
+}
+
+engine::pipeline_recipe simulation::make_recipe(bool initialisation) {
   const auto& st = settings();
   engine::parameters p;
   p.set("walls", static_cast<std::int64_t>(has_walls()));
@@ -155,7 +181,6 @@ engine::pipeline simulation::make_pipeline(bool initialisation) {
     }
     p.set("zones", zones);
   }
-  engine::pipeline pl;
   std::vector<std::string> names;
   if (!initialisation) names = {"internal_forces", "bed_sources", "cfl_timestep", "leapfrog", "apply_commands"};
   if (!initialisation && has_walls()) names.emplace_back("wall_crossing_check");
@@ -165,9 +190,25 @@ engine::pipeline simulation::make_pipeline(bool initialisation) {
   names.emplace_back("depth_newton");
   if (split) names.emplace_back("split_velocity");
   names.emplace_back("gradients");
-  for (const auto& n : names) pl.add(registry_.find(n).make(p));
-  pl.build();
-  return pl;
+  engine::pipeline_recipe recipe;
+  for (const auto& n : names) recipe.add({n, p});
+  if (recipe.contains("internal_forces")) {
+    auto& forces = recipe.at("internal_forces").params;
+    forces.set("stabiliser", case_.stabiliser);
+    forces.set("muscl", case_.muscl);
+  }
+  if (!initialisation)
+    for (const auto& name : case_.plugins)
+      for (const auto& s : registry_.find_plugin(name).systems) recipe.add({s, case_.plugin_parameters.at(name)});
+  return recipe;
+}
+
+engine::pipeline simulation::make_pipeline(bool initialisation) {
+  auto recipe = make_recipe(initialisation);
+  if (initialisation) return recipe.build(registry_);
+  if (edit_recipe_) edit_recipe_(recipe);
+  step_recipe_ = recipe;
+  return recipe.build(registry_);
 }
 
 void simulation::create_sets(std::vector<std::pair<bool, double>>* init) {
@@ -282,7 +323,7 @@ void simulation::initialise() {
   finish_setup();
   init_scheduler_->prepare(init_);
   init_scheduler_->run_step(world_);
-  if (case_.splitting.enabled) {
+  if (case_.splitting.enabled && step_.contains("particle_splitting")) {
     // Split trigger: ratio × the largest particle area after the initial density solve (scheme.md §4).
     auto m = fluid.get<mass>();
     auto rho = fluid.get<density>();

@@ -4,7 +4,10 @@
 /// initialisation pass and the step pipeline built from registered systems, a scheduler and the profiler.
 ///
 /// Step pipeline (phase order, edges derived): internal_forces → bed_sources → cfl_timestep → leapfrog →
-/// apply_commands ‖ cell_sort → neighbour_search → bed_interpolation → depth_newton → gradients.
+/// apply_commands ‖ cell_sort → neighbour_search → bed_interpolation → depth_newton → gradients, plus the
+/// systems of every plug-in the case enables (`plugins = [...]`, appended to the recipe in that order, with
+/// their [plugin.<name>] table as parameters). The step pipeline is built from a recipe (registry names and
+/// parameters, engine/pipeline_recipe.hpp) that a custom app may edit first (set_step_recipe_editor).
 /// Initialisation (scheme.md §5): bed at the particles, depth from the surface (particles with d ≤ 0 are
 /// removed: dry start), m = ρ_w d A, then one pass of cell_sort..gradients with D = 0 and Δt = 0, which
 /// replaces ρ_w d by the SPH sum and sets h, α, L and the gradients.
@@ -15,6 +18,7 @@
 #include <string>
 
 #include "engine/pipeline.hpp"
+#include "engine/pipeline_recipe.hpp"
 #include "engine/profiler.hpp"
 #include "engine/scheduler.hpp"
 #include "engine/system_registry.hpp"
@@ -30,11 +34,22 @@ void register_solver_systems(engine::system_registry& r);
 /// The solver settings a case asks for (ε and the bed length are set at initialisation).
 solver_settings settings_from_case(const case_config& c);
 
+/// Checks the case's plug-ins against the registry: every name in `plugins` is a registered plug-in and its
+/// [plugin.<name>] table holds only keys it accepts, with values of their kind. Throws input_error naming the
+/// case file and the key (an unknown name lists the available plug-ins).
+void validate_plugins(const case_config& c, const engine::system_registry& registry);
+
 /// A running simulation of one case.
 class simulation {
  public:
-  /// Sets up the world for `c` (no stepping yet); systems come from `registry`.
+  /// Sets up the world for `c` (no stepping yet); systems come from `registry`. Throws input_error for plug-ins
+  /// the registry does not know or keys they do not accept (validate_plugins).
   simulation(case_config c, engine::backend_kind backend, int threads, const engine::system_registry& registry);
+  /// Edits the step pipeline's recipe before initialise() or restore() builds it: drop, insert or
+  /// re-parameterise systems (custom apps). A restore must use the same editor as the run that saved it.
+  void set_step_recipe_editor(std::function<void(engine::pipeline_recipe&)> f) { edit_recipe_ = std::move(f); }
+  /// The recipe the step pipeline was built from (after initialise or restore).
+  const engine::pipeline_recipe& step_recipe() const { return step_recipe_; }
   /// Generates particles and runs the initialisation pass. Throws input_error for an impossible case.
   void initialise();
   /// Runs steps until the clock reaches `t` (steps land on it exactly), or until `*interrupt` becomes true
@@ -86,6 +101,7 @@ class simulation {
   bool has_bed_data() const { return case_.bed.has_value(); }
 
  private:
+  engine::pipeline_recipe make_recipe(bool initialisation);
   engine::pipeline make_pipeline(bool initialisation);
   void create_sets(std::vector<std::pair<bool, double>>* init);
   void finish_setup();
@@ -101,6 +117,8 @@ class simulation {
   const volatile std::sig_atomic_t* interrupt_ = nullptr;
   bool interrupted_ = false;
   std::function<void()> on_step_;
+  std::function<void(engine::pipeline_recipe&)> edit_recipe_;
+  engine::pipeline_recipe step_recipe_;
 };
 
 }  // namespace swsph::systems

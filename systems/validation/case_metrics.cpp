@@ -46,6 +46,22 @@ void case_metrics::observe(simulation& sim, double t, bool final) {
     auto& w = sim.world();
     values_["virtual_particles"] = w.has_set("virtual") ? static_cast<double>(w.set("virtual").size()) : 0.0;
     values_["bed_particles"] = w.has_set("bed") ? static_cast<double>(w.set("bed").size()) : 0.0;
+    // Gauge columns name fluid columns, some created by plug-ins: known only once the systems are attached.
+    auto& f = w.set("fluid");
+    for (const auto& col : case_.output.gauge_columns) {
+      bool scalar = f.has(col);
+      try {
+        if (scalar) (void)f.column_data<real>(col);
+      } catch (const engine::lookup_error&) {
+        scalar = false;  // a matrix column
+      }
+      if (!scalar) {
+        std::string known;
+        for (const auto& n : f.column_names()) known += (known.empty() ? "" : ", ") + n;
+        throw engine::input_error(case_.path + ": key 'output.gauge_columns': no scalar fluid column '" + col +
+                                  "' (columns: " + known + ")");
+      }
+    }
   }
   const double drift = mass0_ > 0 ? std::abs(m - mass0_) / mass0_ : 0.0;
   values_["mass_relative_drift"] = std::max(values_["mass_relative_drift"], drift);
@@ -105,19 +121,27 @@ void case_metrics::probes(simulation& sim, double t) {
 
 void case_metrics::gauges(simulation& sim, double t, bool final) {
   std::vector<double> row{t};
+  auto& f = sim.world().set("fluid");
   for (const auto& g : case_.gauges) {
     double d = 0, u = 0, v = 0;
     const bool wet = interpolate_at(sampler_, g.x, g.y, d, u, v);
     double b = 0;
     if (case_.bed && case_.bed->profile != "file") b = bed_profile(*case_.bed, g.x, g.y);
     row.insert(row.end(), {wet ? d : 0.0, wet ? b + d : b, wet ? u : 0.0, wet ? v : 0.0});
+    if (case_.output.gauge_columns.empty()) continue;
+    const double weight = wet ? sampler_.at(g.x, g.y).weight : 0.0;
+    for (const auto& col : case_.output.gauge_columns)
+      row.push_back(wet ? sampler_.weighted(g.x, g.y, f.column_data<real>(col)) / weight : 0.0);
   }
   gauge_rows_.push_back(std::move(row));
   if (!final) return;
   if (!out_dir_.empty()) {
     std::ofstream csv(csv_path("gauges.csv"));
     csv << "time";
-    for (const auto& g : case_.gauges) csv << "," << g.name << "_depth," << g.name << "_surface," << g.name << "_u," << g.name << "_v";
+    for (const auto& g : case_.gauges) {
+      csv << "," << g.name << "_depth," << g.name << "_surface," << g.name << "_u," << g.name << "_v";
+      for (const auto& col : case_.output.gauge_columns) csv << "," << g.name << "_" << col;
+    }
     csv << "\n";
     for (const auto& r : gauge_rows_)
       for (std::size_t k = 0; k < r.size(); ++k) csv << r[k] << (k + 1 < r.size() ? "," : "\n");
@@ -161,11 +185,11 @@ void case_metrics::compare_gauges() {
     auto computed = [&](double t) {
       const auto& R = gauge_rows_;
       auto hi = std::lower_bound(R.begin(), R.end(), t, [](const auto& r, double v) { return r[0] < v; });
-      if (hi == R.begin()) return (*hi)[1 + 4 * g];
-      if (hi == R.end()) return R.back()[1 + 4 * g];
+      if (hi == R.begin()) return (*hi)[1 + gauge_stride() * g];
+      if (hi == R.end()) return R.back()[1 + gauge_stride() * g];
       auto lo = hi - 1;
       const double w = ((*hi)[0] - (*lo)[0]) > 0 ? (t - (*lo)[0]) / ((*hi)[0] - (*lo)[0]) : 0.0;
-      return (1 - w) * (*lo)[1 + 4 * g] + w * (*hi)[1 + 4 * g];
+      return (1 - w) * (*lo)[1 + gauge_stride() * g] + w * (*hi)[1 + gauge_stride() * g];
     };
     double sum = 0, peak_e = 0, peak_c = 0;
     std::size_t n = 0;
@@ -179,8 +203,8 @@ void case_metrics::compare_gauges() {
       if (arrive_e < 0 && e > case_.reference.arrival_depth) arrive_e = r[0];
     }
     for (const auto& r : gauge_rows_) {
-      peak_c = std::max(peak_c, r[1 + 4 * g]);
-      if (arrive_c < 0 && r[1 + 4 * g] > case_.reference.arrival_depth) arrive_c = r[0];
+      peak_c = std::max(peak_c, r[1 + gauge_stride() * g]);
+      if (arrive_c < 0 && r[1 + gauge_stride() * g] > case_.reference.arrival_depth) arrive_c = r[0];
     }
     values_[name + "_nmae"] = n && peak_e > 0 ? sum / static_cast<double>(n) / peak_e : 0.0;
     values_[name + "_peak_error"] = peak_e > 0 ? (peak_c - peak_e) / peak_e : 0.0;

@@ -18,8 +18,9 @@
 ///    max_speed_final, surface_deviation_growth (max over the second half of the outputs / first half);
 ///    CSV rest_series.csv;
 ///  - with [[probe]]s: probe_<name>.csv (time, s, x, y, depth, surface, u, v at every output);
-///  - with [[gauge]]s: gauges.csv (time, then <name>_depth, <name>_surface, <name>_u, <name>_v per gauge), the
-///    Shepard-interpolated values at each output; with [splitting]: splits_total and particle_count.csv;
+///  - with [[gauge]]s: gauges.csv (time, then <name>_depth, <name>_surface, <name>_u, <name>_v per gauge, and
+///    <name>_<column> for each of [output] gauge_columns), the Shepard-interpolated values at each output
+///    (0 where the gauge is dry); with [splitting]: splits_total and particle_count.csv;
 ///  - gauges (measured series): per gauge <name>_nmae (mean |c − e| over the measured samples in the run's
 ///    time span, c linearly interpolated from the outputs, divided by the measured peak), <name>_peak_error
 ///    ((max c − max e)/max e), <name>_arrival_error_s (first time the depth exceeds arrival_depth, computed −
@@ -65,7 +66,8 @@ class case_metrics {
   bool probes_started_ = false;
   std::map<std::string, double> values_;
   std::vector<std::vector<double>> series_;  // per-output rows of the series metrics
-  std::vector<std::vector<double>> gauge_rows_;  // time, then depth/surface/u/v per gauge
+  std::vector<std::vector<double>> gauge_rows_;  // time, then depth/surface/u/v (+ gauge_columns) per gauge
+  std::size_t gauge_stride() const { return 4 + case_.output.gauge_columns.size(); }
   std::vector<std::pair<double, std::size_t>> counts_;  // particle count per output
   shepard_sampler sampler_;  // the fluid binned once per observation (gauges, probes, Thacker centre)
 };

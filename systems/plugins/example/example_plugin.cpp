@@ -28,14 +28,21 @@ void froude_number::run(engine::step_context& ctx) {
   auto d = ctx.read<depth>("fluid");
   auto fr = ctx.write_column<real>("fluid", froude_column);
   engine::parallel_for(ctx.par(), fr.size(), [&](std::size_t i) {
-    const real c = std::sqrt(st.gravity * std::max(d[i], real(1e-12)));
+    const real c = std::sqrt(st.gravity * std::max(d[i], static_cast<real>(min_depth_)));
     fr[i] = std::sqrt(u[i] * u[i] + v[i] * v[i]) / c;
   });
 }
 
 void register_plugin(engine::system_registry& r) {
   r.add({"example_froude", "example plug-in: Froude number |u|/sqrt(g d) as column example_froude", "example",
-         [](const engine::parameters&) { return std::make_unique<froude_number>(); }});
+         [](const engine::parameters& p) {
+           const double min_depth = p.number("min_depth", 1e-12);
+           if (!(min_depth >= 0)) p.fail("min_depth", "a depth >= 0 in m");
+           return std::make_unique<froude_number>(min_depth);
+         }});
+  r.add_plugin({"example", "copy-me template: the Froude number of every fluid particle (column example_froude)",
+                {"example_froude"},
+                {{"min_depth", engine::parameter_kind::number, "depth floor under the square root, m (1e-12)"}}});
 }
 
 }  // namespace swsph::plugins::example
