@@ -41,3 +41,8 @@ add_test(NAME cli_invalid_state_mid_run COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_
          "-DARGS=run;${SWSPH_CASES}/dam_break_1d_dry/case.toml;--out;${CMAKE_CURRENT_BINARY_DIR}/out_invalid;--set;physics.gravity=1e200"
          "-DREGEX=time step collapsed to .* at t = 0 s \\(step 0\\), limited by fluid particle id [0-9]+"
          -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_failure.cmake)
+# The custom-pipeline example runs the box obstacle briefly with its hand-edited recipe: the DOT graph holds the
+# pollutant system after leapfrog and internal_forces without the case's stabiliser, the R/C/A table is printed.
+add_test(NAME app_custom_pipeline COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:custom_pipeline>
+         -DCASE=${SWSPH_CASES}/box_obstacle/case.toml -DOUT=${CMAKE_CURRENT_BINARY_DIR}/out_custom_pipeline
+         -P ${CMAKE_CURRENT_SOURCE_DIR}/check_custom_pipeline.cmake)
