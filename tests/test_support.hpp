@@ -17,6 +17,17 @@ inline int test_threads() {
   return n > 0 ? n : 1;
 }
 
+/// The message of the exception of type E that f() throws, or "" if it throws none.
+template <class E, class F>
+std::string message_of(F&& f) {
+  try {
+    f();
+  } catch (const E& e) {
+    return e.what();
+  }
+  return "";
+}
+
 /// Every backend.
 inline std::vector<engine::backend_kind> all_backends() {
   return {engine::backend_kind::serial, engine::backend_kind::openmp, engine::backend_kind::tbb};

@@ -8,6 +8,7 @@
 
 #include "engine/error.hpp"
 #include "engine/system_registry.hpp"
+#include "test_support.hpp"
 
 using namespace swsph;
 using engine::parameter_kind;
@@ -16,12 +17,7 @@ namespace {
 /// The message of the input_error `f` throws ("" if it throws none).
 template <class F>
 std::string error_of(F&& f) {
-  try {
-    f();
-  } catch (const engine::input_error& e) {
-    return e.what();
-  }
-  return "";
+  return test::message_of<engine::input_error>(std::forward<F>(f));
 }
 
 struct nothing final : engine::system {

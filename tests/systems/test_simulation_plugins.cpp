@@ -18,7 +18,7 @@
 #include "systems/plugins/example/example_plugin.hpp"
 #include "systems/solver/simulation.hpp"
 #include "systems/validation/case_metrics.hpp"
-#include "test_support.hpp"
+#include "case_support.hpp"
 
 using namespace swsph;
 
@@ -57,13 +57,7 @@ engine::system_registry registry() {
 }
 
 std::string error_of(const std::string& text, const engine::system_registry& reg) {
-  try {
-    systems::simulation sim(systems::load_case_text(text, "mem/case.toml"), engine::backend_kind::serial, 1, reg);
-    sim.initialise();
-  } catch (const engine::input_error& e) {
-    return e.what();
-  }
-  return "";
+  return test::case_error(text, "mem/case.toml", reg);
 }
 }  // namespace
 

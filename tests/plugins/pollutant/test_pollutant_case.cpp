@@ -15,7 +15,7 @@
 #include "systems/plugins/plugin_list.hpp"
 #include "systems/plugins/pollutant/pollutant_plugin.hpp"
 #include "systems/solver/simulation.hpp"
-#include "test_support.hpp"
+#include "case_support.hpp"
 
 using namespace swsph;
 namespace pol = swsph::plugins::pollutant;
@@ -62,13 +62,7 @@ engine::system_registry registry() {
 }
 
 std::string error_of(const std::string& text, const engine::system_registry& reg) {
-  try {
-    systems::simulation sim(systems::load_case_text(text, "mem/tank.toml"), engine::backend_kind::serial, 1, reg);
-    sim.initialise();
-  } catch (const engine::input_error& e) {
-    return e.what();
-  }
-  return "";
+  return test::case_error(text, "mem/tank.toml", reg);
 }
 
 const std::string patch = "diffusivity = 2e-4\npatch_peak = 1.5\npatch_centre = [0.4, 0.25]\npatch_sigma = 0.05\n";
