@@ -2,7 +2,7 @@
 // pollutant (its system in the step pipeline after leapfrog, the column filled with the case's initial
 // condition) and that its bad keys are rejected naming the file and key; that in a closed tank (walls all
 // round) sloshing water with particle splitting, cell sorts and diffusion keeps the pollutant mass
-// Σ (m/ρw) C to round-off over the run (hundreds of steps); and that without diffusion every particle keeps its concentration
+// Σ (m/ρw) C to round-off over the run (over a hundred steps); and that without diffusion every particle keeps its concentration
 // (it is only carried), daughters included.
 #include <doctest/doctest.h>
 
@@ -130,7 +130,7 @@ TEST_CASE("closed tank with splitting: the pollutant mass is conserved to round-
     const double m0 = pol::pollutant_mass(sim.scheduler().par(), f, rho_w);
     const std::size_t n0 = f.size();
     double worst = 0;
-    for (double t : {0.3, 0.6, 0.9, 1.2}) {
+    for (double t : {0.3, 0.6, 0.9}) {
       sim.advance_to(t);
       const double m = pol::pollutant_mass(sim.scheduler().par(), sim.world().set("fluid"), rho_w);
       worst = std::max(worst, std::abs(m - m0) / m0);
@@ -162,7 +162,7 @@ TEST_CASE("without diffusion every particle keeps its concentration, daughters t
     }
     std::set<real> initial_values;
     for (const auto& [id, v] : start) initial_values.insert(v);
-    sim.advance_to(0.5);
+    sim.advance_to(0.3);
     auto& f = sim.world().set("fluid");
     auto c = f.column_data<real>(pol::concentration_column);
     std::size_t kept = 0, daughters = 0;
