@@ -2,8 +2,8 @@
 // pollutant (its system in the step pipeline after leapfrog, the column filled with the case's initial
 // condition) and that its bad keys are rejected naming the file and key; that in a closed tank (walls all
 // round) sloshing water with particle splitting, cell sorts and diffusion keeps the pollutant mass
-// Σ (m/ρw) C to round-off over the run (over a hundred steps); and that without diffusion every particle keeps its concentration
-// (it is only carried), daughters included.
+// Σ (m/ρw) C to round-off over the run (over a hundred steps); and that without diffusion every particle
+// keeps its concentration (it is only carried), daughters included.
 #include <doctest/doctest.h>
 
 #include <cmath>
