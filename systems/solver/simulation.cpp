@@ -101,7 +101,19 @@ void register_solver_systems(engine::system_registry& r) {
   r.add({"gradients", "alpha, correction matrix, corrected gradients of u, v, d (seed eq. 13)", "builtin",
          [](const engine::parameters& p) { return std::make_unique<gradients>(flag(p, "walls"), flag(p, "open")); }});
   r.add({"internal_forces", "momentum and continuity with AV / LF / two-shocks Riemann + MUSCL (eq. 7-8)",
-         "builtin", [](const engine::parameters& p) { return std::make_unique<internal_forces>(flag(p, "walls"), flag(p, "open"));
+         "builtin", [](const engine::parameters& p) {
+           // Without "stabiliser" the system follows solver/settings; with it, its own choice (custom pipelines).
+           std::optional<flux_choice> choice;
+           if (p.has("stabiliser")) {
+             choice = flux_choice{};
+             try {
+               choice->stabiliser = stabiliser_from_name(p.text("stabiliser", ""));
+             } catch (const std::invalid_argument& e) {
+               p.fail("stabiliser", std::string("a stabiliser name: ") + e.what());
+             }
+             choice->muscl = p.flag("muscl", true);
+           }
+           return std::make_unique<internal_forces>(flag(p, "walls"), choice, flag(p, "open"));
          }});
   r.add({"bed_sources", "slope, curvature and Manning friction (seed eq. 4)", "builtin",
          [](const engine::parameters& p) { return std::make_unique<bed_sources>(flag(p, "bed_data")); }});
@@ -170,9 +182,22 @@ simulation::simulation(case_config c, engine::backend_kind backend, int threads,
   scheduler_ = engine::make_scheduler(backend, threads);
   init_scheduler_ = engine::make_scheduler(backend, threads);
   world_.emplace<solver_settings>(std::string(settings_resource), settings_from_case(case_));
+  validate_plugins(case_, registry_);
 }
 
-engine::pipeline simulation::make_pipeline(bool initialisation) {
+void validate_plugins(const case_config& c, const engine::system_registry& registry) {
+  for (const auto& name : c.plugins) {
+    const engine::plugin_entry* entry = nullptr;
+    try {
+      entry = &registry.find_plugin(name);
+    } catch (const engine::input_error& e) {
+      throw engine::input_error(c.path + ": key 'plugins': " + e.what());
+    }
+    entry->check(c.plugin_parameters.at(name));
+  }
+}
+
+engine::pipeline_recipe simulation::make_recipe(bool initialisation) {
   const auto& st = settings();
   engine::parameters p;
   p.set("walls", static_cast<std::int64_t>(has_walls()));
@@ -201,7 +226,6 @@ engine::pipeline simulation::make_pipeline(bool initialisation) {
     p.set("merge_zones", format_zones(mg.zones));
     p.set("splitting", static_cast<std::int64_t>(split));
   }
-  engine::pipeline pl;
   std::vector<std::string> names;
   if (has_open_boundaries()) names.emplace_back("open_boundary_state");
   if (!initialisation)
@@ -217,9 +241,25 @@ engine::pipeline simulation::make_pipeline(bool initialisation) {
   names.emplace_back("depth_newton");
   if (split) names.emplace_back("split_velocity");
   names.emplace_back("gradients");
-  for (const auto& n : names) pl.add(registry_.find(n).make(p));
-  pl.build();
-  return pl;
+  engine::pipeline_recipe recipe;
+  for (const auto& n : names) recipe.add({n, p});
+  if (recipe.contains("internal_forces")) {
+    auto& forces = recipe.at("internal_forces").params;
+    forces.set("stabiliser", case_.stabiliser);
+    forces.set("muscl", case_.muscl);
+  }
+  if (!initialisation)
+    for (const auto& name : case_.plugins)
+      for (const auto& s : registry_.find_plugin(name).systems) recipe.add({s, case_.plugin_parameters.at(name)});
+  return recipe;
+}
+
+engine::pipeline simulation::make_pipeline(bool initialisation) {
+  auto recipe = make_recipe(initialisation);
+  if (initialisation) return recipe.build(registry_);
+  if (edit_recipe_) edit_recipe_(recipe);
+  step_recipe_ = recipe;
+  return recipe.build(registry_);
 }
 
 void simulation::create_sets(std::vector<std::pair<bool, double>>* init) {
@@ -346,11 +386,11 @@ void simulation::initialise() {
     auto rho = fluid.get<density>();
     double amax = 0;
     for (std::size_t i = 0; i < fluid.size(); ++i) amax = std::max(amax, static_cast<double>(m[i] / rho[i]));
-    if (case_.splitting.enabled) {
+    if (case_.splitting.enabled && step_.contains("particle_splitting")) {
       auto& node = step_.nodes()[step_.index_of("particle_splitting")];
       static_cast<particle_splitting&>(*node.sys).settings().area_max0 = amax;
     }
-    if (case_.merging.enabled) {
+    if (case_.merging.enabled && step_.contains("particle_merging")) {
       auto& node = step_.nodes()[step_.index_of("particle_merging")];
       static_cast<particle_merging&>(*node.sys).settings().area_max0 = amax;
     }
