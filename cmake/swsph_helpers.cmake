@@ -15,6 +15,7 @@ function(swsph_add_test name source)
     add_test(NAME ${name}_t${n} COMMAND ${name})
     set_tests_properties(${name}_t${n} PROPERTIES
       ENVIRONMENT "OMP_NUM_THREADS=${n};SWSPH_TEST_THREADS=${n}"
+      PROCESSORS ${n}
       LABELS "${T_LABELS}")
   endforeach()
 endfunction()

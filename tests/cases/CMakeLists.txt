@@ -9,6 +9,9 @@ function(swsph_case_test name case)
            COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:swsph> -DCASE=${CASES}/${case}
                    -DOUT=${CMAKE_CURRENT_BINARY_DIR}/${name} "-DARGS=${C_ARGS}" "-DCHECKS=${C_CHECKS}"
                    -P ${CMAKE_CURRENT_SOURCE_DIR}/check_metrics.cmake)
+  # A run uses every hardware thread (OpenMP): reserve two slots so `ctest -j2` never runs two at once on
+  # two cores, where the oversubscribed OpenMP barriers made each run 3-4x slower.
+  set_tests_properties(case_${name} PROPERTIES PROCESSORS 2)
   if(C_LABEL)
     set_tests_properties(case_${name} PROPERTIES LABELS ${C_LABEL})
   endif()
