@@ -2,7 +2,7 @@
 # Runs the validation cases, draws their plots and writes a markdown summary:
 #   scripts/validate.sh [OUT_DIR] [--all]
 # Default: the quick cases (1-D dam breaks, lake at rest, DBDB and box obstacle at their coarsest spacing,
-# Thacker at 50 m) — about 5 minutes on 2 cores. --all adds the finer spacings (DBDB 0.010/0.005, box
+# Thacker at 50 m, the two open-boundary channels) — about 8 minutes on 2 cores. --all adds the finer spacings (DBDB 0.010/0.005, box
 # 0.005/0.002: hours). Writes OUT_DIR/<case>/ (outputs + PNGs) and OUT_DIR/validation/summary.md.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -12,7 +12,7 @@ all=${2:-}
 [ -x "$exe" ] || bash scripts/setup.sh
 mkdir -p "$out/validation"
 cases=(dam_break_1d_dry/case.toml dam_break_1d_wet/case.toml lake_at_rest_hump/case.toml thacker_basin/case.toml
-       dbdb/case.toml box_obstacle/case.toml)
+       dbdb/case.toml box_obstacle/case.toml channel_uniform/case.toml channel_hump/case.toml)
 if [ "$all" = "--all" ]; then
   cases+=(dbdb/case_dx0.010.toml dbdb/case_dx0.005.toml box_obstacle/case_dx0.005.toml box_obstacle/case_dx0.002.toml)
 fi
@@ -46,6 +46,10 @@ done
   args=()
   for d in "$out"/box_obstacle*/; do args+=("$(basename "$d")=$d"); done
   tools/metrics_table.py "${args[@]}" --metrics h1_nmae,h2_nmae,h3_nmae,h4_nmae,h2_arrival_error_s,h2_peak_error,wall_crossings
+  echo
+  echo "## Open boundaries"
+  tools/metrics_table.py "channel_uniform=$out/channel_uniform" "channel_hump=$out/channel_hump" \
+    --metrics depth_max_rel_error,depth_mean_rel_error,discharge_mean_rel_error,inlet_min_spacing_ratio,mass_relative_drift
   echo
   echo "Plots: \`$out/<case>/*.png\`."
 } > "$out/validation/summary.md"

@@ -8,6 +8,7 @@ usage: tools/plot_case.py OUT_DIR [--measured FILE] [--particles N]
                                           or <name>_m)
   particles_*.csv  -> particles_*.png    (depth map of the particles; --particles N picks one, default last)
   particle_count.csv -> particle_count.png
+  steady_profile.csv -> steady_profile.png (open-boundary channels: depth and discharge against the steady state)
   rest_series.csv, centre_series.csv, mass_balance.csv -> their time series
 Needs Debian's python3-matplotlib and python3-numpy (run with /usr/bin/python3).
 """
@@ -42,6 +43,25 @@ def profiles(out):
         fig.tight_layout()
         fig.savefig(f[:-4] + ".png", dpi=110)
         plt.close(fig)
+
+
+def steady_profile(out):
+    f = os.path.join(out, "steady_profile.csv")
+    if not os.path.exists(f):
+        return
+    a = read(f)
+    fig, ax = plt.subplots(2, 1, figsize=(7, 5), sharex=True)
+    ax[0].plot(a["x"], a["exact_depth"], "k-", lw=1, label="steady state")
+    ax[0].plot(a["x"], a["depth"], "o", ms=2.5, label="SPH")
+    ax[0].set_ylabel("depth [m]")
+    ax[0].legend()
+    ax[1].plot(a["x"], a["discharge"], "o", ms=2.5)
+    ax[1].set_ylabel("u d [m²/s]")
+    ax[1].set_xlabel("x [m]")
+    fig.suptitle("centre line at the final output")
+    fig.tight_layout()
+    fig.savefig(f[:-4] + ".png", dpi=110)
+    plt.close(fig)
 
 
 def gauges(out, measured, pairs):
@@ -122,6 +142,7 @@ def main(argv):
     gauges(out, measured, pairs)
     particles(out, pick)
     series(out, "particle_count.csv", ["particles"], "fluid particles")
+    steady_profile(out)
     series(out, "rest_series.csv", ["max_surface_deviation", "max_speed"], "max |eta - eta0| [m], max |u| [m/s]")
     series(out, "centre_series.csv", ["centre_depth", "exact_centre_depth"], "centre depth [m]")
     series(out, "mass_balance.csv", ["relative_drift"], "relative mass drift")
