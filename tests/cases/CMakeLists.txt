@@ -83,3 +83,7 @@ swsph_case_test(channel_hump channel_hump/case.toml LABEL validation CHECKS
 swsph_case_test(dbdb_merging_coarse dbdb/case_dx0.005_merging.toml
   ARGS --set fluid[0].spacing=0.015 --set bed.spacing=0.015 --set time.end=0.8 CHECKS
   "merges_total>100" "splits_total>0" "wall_crossings<0.5" "mass_relative_drift<1e-12")
+# Supercritical inflow (depth and velocity imposed) and outflow (interior copied, its nominal 0.08 m ignored).
+swsph_case_test(channel_supercritical channel_supercritical/case.toml CHECKS
+  "depth_max_rel_error<0.02" "discharge_mean_rel_error<0.02" "inlet_min_spacing_ratio>0.5" "wall_crossings<0.5"
+  "mass_relative_drift<1e-12")
