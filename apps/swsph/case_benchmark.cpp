@@ -54,26 +54,32 @@ int run_case_benchmark(const case_benchmark_options& o) {
       systems::simulation sim(cfg, b, t, reg);
       sim.initialise();
       const double far = 1e30;
+      if (o.from > 0) sim.advance_to(o.from);
       for (int k = 0; k < o.warmup; ++k) sim.step(far);
       sim.profiler().reset();
       const std::size_t n0 = sim.fluid_count();
       const auto t0 = std::chrono::steady_clock::now();
       std::uint64_t particle_steps = 0;
-      for (int k = 0; k < o.steps; ++k) {
+      int steps = 0;
+      auto more = [&] {
+        return o.to > 0 ? sim.world().clock().time < o.to * (1 - 1e-12) : steps < o.steps;
+      };
+      while (more()) {
         particle_steps += sim.fluid_count();
-        sim.step(far);
+        sim.step(o.to > 0 ? o.to : far);
+        ++steps;
       }
       const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       result r;
       r.backend = std::string(engine::backend_name(b));
       r.threads = t;
       r.particles = n0;
-      r.steps = o.steps;
+      r.steps = steps;
       r.wall = wall;
       r.pss = static_cast<double>(particle_steps) / wall;
       const auto& c = sim.profiler().counters();
       auto it = c.find("newton_iterations");
-      r.newton_per_step = it == c.end() ? 0.0 : it->second.total / o.steps;
+      r.newton_per_step = it == c.end() || steps == 0 ? 0.0 : it->second.total / steps;
       r.bytes_per_particle = static_cast<double>(sim.memory_bytes()) / static_cast<double>(sim.fluid_count());
       for (auto g : {engine::timing_group::search, engine::timing_group::depth, engine::timing_group::acceleration,
                      engine::timing_group::other})
@@ -82,7 +88,7 @@ int run_case_benchmark(const case_benchmark_options& o) {
       r.step_total = sim.profiler().step_total_s();
       std::printf("\n== %s, %s x %d: %zu particles, %d steps in %.3f s: %.4g particle-steps/s, %.1f Newton "
                   "iterations/step (%.2f per particle), %.0f bytes/particle\n",
-                  cfg.name.c_str(), r.backend.c_str(), t, n0, o.steps, wall, r.pss, r.newton_per_step,
+                  cfg.name.c_str(), r.backend.c_str(), t, n0, steps, wall, r.pss, r.newton_per_step,
                   r.newton_per_step / static_cast<double>(n0), r.bytes_per_particle);
       std::printf("%s", sim.profiler().table().c_str());
       results.push_back(std::move(r));
@@ -92,7 +98,7 @@ int run_case_benchmark(const case_benchmark_options& o) {
               "speed-up | efficiency |\n|---|---|---|---|---|---|---|---|---|---|\n");
   std::ostringstream js;
   js << "{\"case\":\"" << json_escape(cfg.name) << "\",\"real\":\"" << real_name << "\",\"steps\":" << o.steps
-     << ",\"warmup\":" << o.warmup << ",\"runs\":[";
+     << ",\"warmup\":" << o.warmup << ",\"from\":" << o.from << ",\"to\":" << o.to << ",\"runs\":[";
   for (std::size_t k = 0; k < results.size(); ++k) {
     const auto& r = results[k];
     double base = 0;

@@ -363,6 +363,10 @@ int main(int argc, char** argv) {
   cbench->add_option("case", cb.case_path, "path to case.toml")->required();
   cbench->add_option("--steps", cb.steps, "measured steps")->capture_default_str();
   cbench->add_option("--warmup", cb.warmup, "steps before measuring")->capture_default_str();
+  cbench->add_option("--from", cb.from, "simulated time [s] reached (untimed) before the warm-up")
+      ->check(CLI::NonNegativeNumber);
+  cbench->add_option("--to", cb.to, "measure until this simulated time [s] instead of --steps")
+      ->check(CLI::NonNegativeNumber);
   cbench->add_option("--threads", cb_threads, "thread counts")->capture_default_str();
   cbench->add_option("--backend", cb_backends, "backends")->capture_default_str();
   cbench->add_option("--set", cb.overrides, "override a case key (repeatable)");
@@ -396,6 +400,7 @@ int main(int argc, char** argv) {
       cb.backends.clear();
       for (const auto& s : split_list(cb_backends)) cb.backends.push_back(engine::backend_from_name(s));
       if (cb.steps < 1) throw engine::input_error("--steps must be at least 1");
+      if (cb.to > 0 && cb.to <= cb.from) throw engine::input_error("--to must be later than --from");
       return apps::run_case_benchmark(cb);
     }
     if (*bench) {

@@ -29,6 +29,11 @@ swsph_cli_fails(fluid_outside "fluid\\[0\\] lies \\(partly\\) outside the \\[dom
 swsph_cli_fails(unknown_stabiliser "key 'numerics.stabiliser': expected riemann, lax_friedrichs or artificial_viscosity" run ${SWSPH_CASES}/dam_break_1d_dry/case.toml --set numerics.stabiliser=roe)
 swsph_cli_fails(bad_override "--set 'numerics': expected table.key=value" run ${SWSPH_CASES}/dam_break_1d_dry/case.toml --set numerics)
 swsph_cli_test(bench "particle-steps/s.*speed-up" bench ${SWSPH_CASES}/dam_break_1d_wet/case.toml --steps 5 --warmup 2 --threads 1,2 --backend openmp,tbb)
+# A window of simulated time: from 10 s (untimed) until 12 s; the step count is then what the window took.
+swsph_cli_test(bench_time_window "dam_break_1d_wet, openmp x 1: [0-9]+ particles, [0-9]+ steps" bench
+  ${SWSPH_CASES}/dam_break_1d_wet/case.toml --from 10 --to 12 --warmup 1 --threads 1 --backend openmp)
+swsph_cli_fails(bench_window_reversed "--to must be later than --from" bench ${SWSPH_CASES}/dam_break_1d_wet/case.toml
+  --from 5 --to 4)
 # A corpus of malformed case files (tests/data/bad_cases, one defect each, `# expect: <regex>` first line): each
 # must be rejected with exit 2, a message naming the file and matching the regex. Defects the reader does not
 # catch yet are kept in tests/data/bad_cases_undetected (not run).
