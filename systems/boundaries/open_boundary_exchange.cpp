@@ -11,6 +11,7 @@
 #include "components/particle.hpp"
 #include "components/shallow_water.hpp"
 #include "engine/binary_io.hpp"
+#include "engine/cell_grid.hpp"
 #include "engine/step_context.hpp"
 #include "engine/world.hpp"
 #include "systems/setup/initial_particles.hpp"
@@ -122,22 +123,28 @@ void open_boundary_exchange::run(engine::step_context& ctx) {
         o.y[k] > y_max_ + 4 * obs[ok[k]].spacing)
       destroy_buffer(k);
   }
+  // Buffer particles binned by the largest δ_min, so distance checks look at neighbouring cells only.
+  double dmin_max = 0;
+  for (const auto& b : obs) dmin_max = std::max(dmin_max, b.min_distance);
+  grid_.build(o.x, o.y, static_cast<real>(dmin_max), ctx.par(), "set 'open_boundary'");
   // Close pairs: the later one in index order goes.
   for (std::size_t k = 0; k < o.x.size(); ++k) {
     if (!alive[k]) continue;
     const real dmin = static_cast<real>(obs[ok[k]].min_distance);
-    for (std::size_t l = k + 1; l < o.x.size(); ++l)
-      if (alive[l] && ok[l] == ok[k]) {
-        const real dx = o.x[k] - o.x[l], dy = o.y[k] - o.y[l];
-        if (dx * dx + dy * dy < dmin * dmin) destroy_buffer(l);
-      }
+    grid_.for_each_candidate(o.x[k], o.y[k], [&](std::uint32_t l) {
+      if (l <= k || !alive[l] || ok[l] != ok[k]) return;
+      const real dx = o.x[k] - o.x[l], dy = o.y[k] - o.y[l];
+      if (dx * dx + dy * dy < dmin * dmin) destroy_buffer(l);
+    });
   }
   auto buffer_near = [&](real x, real y, real dmin, std::size_t skip) {
-    for (std::size_t l = 0; l < o.x.size(); ++l) {
-      if (l == skip || !alive[l]) continue;
+    bool found = false;
+    grid_.for_each_candidate(x, y, [&](std::uint32_t l) {
+      if (found || l == skip || !alive[l]) return;
       const real dx = x - o.x[l], dy = y - o.y[l];
-      if (dx * dx + dy * dy < dmin * dmin) return true;
-    }
+      found = dx * dx + dy * dy < dmin * dmin;
+    });
+    if (found) return true;
     for (const auto& [cx, cy] : created) {
       const real dx = x - cx, dy = y - cy;
       if (dx * dx + dy * dy < dmin * dmin) return true;

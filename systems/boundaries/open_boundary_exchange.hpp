@@ -26,6 +26,7 @@
 /// misplaces σ_k); new fluid gets D = 0 instead of an unset value; stable ids and compaction of every column
 /// replace the code's never-compacted buffer arrays.
 
+#include "engine/cell_grid.hpp"
 #include "engine/system.hpp"
 #include "systems/boundaries/open_boundary_frame.hpp"
 
@@ -49,6 +50,7 @@ class open_boundary_exchange final : public engine::system {
   double x_min_, x_max_, y_min_, y_max_;
   open_boundary_flux* flux_ = nullptr;  // the world's resource
   std::vector<std::uint8_t> flag_;
+  engine::cell_grid grid_;  // buffer particles, cells of the largest δ_min
 };
 
 }  // namespace swsph::systems
