@@ -10,6 +10,7 @@
 #include "components/open_boundary.hpp"
 #include "components/particle.hpp"
 #include "components/shallow_water.hpp"
+#include "engine/cell_grid.hpp"
 #include "engine/step_context.hpp"
 #include "systems/boundaries/open_boundary_frame.hpp"
 #include "systems/kernels/kernels.hpp"
@@ -125,29 +126,37 @@ void open_boundary_state::run(engine::step_context& ctx) {
   for (auto h : oh) ho_max = std::max(ho_max, 2 * h);
   const double reach = kappa * ho_max;
 
-  // Fluid particles within reach of each boundary's buffer zone (ξ < reach, lateral range ± reach).
-  near_.resize(obs.size());
-  flag_.resize(fx.size());
+  // Fluid particles within reach of some boundary's buffer zone (|ξ| < reach, lateral range ± reach), binned
+  // in cells of side `reach` so each buffer particle visits its 3x3 block only.
+  flag_.assign(fx.size(), 0);
   for (std::size_t b = 0; b < obs.size(); ++b) {
     const boundary_frame fr(obs[b]);
     engine::parallel_for(ctx.par(), fx.size(), [&](std::size_t i) {
       const double xi = fr.xi(fx[i], fy[i]), z = fr.zeta(fx[i], fy[i]);
-      flag_[i] = xi < reach && xi > -reach && z > -reach && z < fr.length + reach;
+      if (xi < reach && xi > -reach && z > -reach && z < fr.length + reach) flag_[i] = 1;
     });
-    near_[b].clear();
-    for (std::uint32_t i = 0; i < fx.size(); ++i)
-      if (flag_[i]) near_[b].push_back(i);
   }
+  near_.clear();
+  near_x_.clear();
+  near_y_.clear();
+  for (std::uint32_t i = 0; i < fx.size(); ++i)
+    if (flag_[i]) {
+      near_.push_back(i);
+      near_x_.push_back(fx[i]);
+      near_y_.push_back(fy[i]);
+    }
+  grid_.build(near_x_, near_y_, static_cast<real>(reach), ctx.par(), "fluid near open boundaries");
   with_kernel(st.kernel, [&](auto kern) {
     engine::parallel_for(ctx.par(), ox.size(), [&](std::size_t o) {
       const auto& b = obs[ok[o]];
       const boundary_frame fr(b);
       const real ho = 2 * oh[o], r2max = kappa * kappa * ho * ho;
       double sw = 0, sd = 0, su = 0, sv = 0, shu = 0, shv = 0;
-      for (auto j : near_[ok[o]]) {
+      grid_.for_each_candidate(ox[o], oy[o], [&](std::uint32_t k) {
+        const std::uint32_t j = near_[k];
         const real dx = ox[o] - fx[j], dy = oy[o] - fy[j];
         const real r2 = dx * dx + dy * dy;
-        if (r2 >= r2max || r2 < real(1e-18)) continue;
+        if (r2 >= r2max || r2 < real(1e-18)) return;
         const double w = fm[j] / frho[j] * kern.w(std::sqrt(r2), ho, st.dim);
         sw += w;
         sd += w * fd[j];
@@ -155,7 +164,7 @@ void open_boundary_state::run(engine::step_context& ctx) {
         sv += w * fv[j];
         shu += w * fhu[j];
         shv += w * fhv[j];
-      }
+      });
       interior_state in;
       if (sw > 0) {
         in.valid = true;

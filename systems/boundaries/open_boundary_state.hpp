@@ -30,6 +30,7 @@
 
 #include <vector>
 
+#include "engine/cell_grid.hpp"
 #include "engine/real.hpp"
 #include "engine/system.hpp"
 #include "systems/setup/case_file.hpp"
@@ -65,8 +66,10 @@ class open_boundary_state final : public engine::system {
   void run(engine::step_context& ctx) override;
 
  private:
-  std::vector<std::vector<std::uint32_t>> near_;  // per boundary: fluid particles within reach
+  std::vector<std::uint32_t> near_;  // fluid particles within reach of a boundary
+  std::vector<real> near_x_, near_y_;
   std::vector<std::uint8_t> flag_;
+  engine::cell_grid grid_;           // near_ binned by the interpolation reach
 };
 
 }  // namespace swsph::systems
