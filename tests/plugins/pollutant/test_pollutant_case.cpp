@@ -7,6 +7,7 @@
 #include <doctest/doctest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <map>
 #include <set>
 
@@ -179,4 +180,29 @@ TEST_CASE("without diffusion every particle keeps its concentration, daughters t
     CHECK(kept == start.size());
     CHECK(daughters > 0);
   }
+}
+
+TEST_CASE("a restart from a checkpoint continues the pollutant bit-identically") {
+  const auto reg = registry();
+  const auto cfg = systems::load_case_text(tank(patch), "mem/tank.toml");  // the patch diffuses (K in `patch`)
+  const auto b = engine::backend_kind::openmp;
+  const std::string path = "test_pollutant_restart_t" + std::to_string(test::test_threads()) + ".bin";
+  systems::simulation a(cfg, b, test::test_threads(), reg);
+  a.initialise();
+  a.advance_to(0.2);
+  a.save_checkpoint(path, 0);
+  a.advance_to(0.4);
+  systems::simulation r(systems::simulation::checkpoint_case(path), b, test::test_threads(), reg);
+  r.restore(path);
+  r.advance_to(0.4);
+  auto& fa = a.world().set("fluid");
+  auto& fr = r.world().set("fluid");
+  REQUIRE(fa.size() == fr.size());
+  auto ca = fa.column_data<real>(pol::concentration_column), cr = fr.column_data<real>(pol::concentration_column);
+  auto ia = fa.ids(), ir = fr.ids();
+  std::size_t differ = 0;
+  for (std::size_t i = 0; i < fa.size(); ++i) differ += ia[i] != ir[i] || ca[i] != cr[i];
+  CHECK(differ == 0);
+  CHECK(pol::pollutant_mass(a.scheduler().par(), fa, 1000.0) == pol::pollutant_mass(r.scheduler().par(), fr, 1000.0));
+  std::remove(path.c_str());
 }
