@@ -28,6 +28,7 @@ swsph_add_test(test_particle_splitting systems/test_particle_splitting.cpp THREA
 swsph_add_test(test_checkpoint systems/test_checkpoint.cpp THREADS 1 2)
 swsph_add_test(test_open_boundaries systems/test_open_boundaries.cpp THREADS 1 2)
 swsph_add_test(test_particle_merging systems/test_particle_merging.cpp THREADS 1 2)
+swsph_add_test(test_cell_sort systems/test_cell_sort.cpp THREADS 1 2)
 target_compile_definitions(test_checkpoint PRIVATE SWSPH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_compile_definitions(test_open_boundaries PRIVATE SWSPH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 swsph_add_test(test_simulation_plugins systems/test_simulation_plugins.cpp THREADS 1 2 LIBS swsph_plugin_example)

@@ -30,7 +30,22 @@ void cell_sort::run(engine::step_context& ctx) {
     if (n == 0) continue;
     auto x = store.get<position_x>();
     auto y = store.get<position_y>();
-    bool due = !st.sorted || store.epoch() != st.epoch;
+    bool due = !st.sorted;
+    if (!due && store.epoch() != st.epoch) {
+      // Rows created since the last sort (their ids are the newest); erasures keep the order.
+      auto ids = store.ids();
+      const std::uint64_t from = st.next_id;
+      const std::size_t fresh = engine::parallel_reduce(
+          par, n, std::size_t(0), [&](std::size_t i) { return std::size_t(ids[i] >= from); },
+          [](std::size_t a, std::size_t b) { return a + b; });
+      due = policy_.new_fraction <= 0 || static_cast<double>(fresh) > policy_.new_fraction * static_cast<double>(n);
+      if (!due) {
+        // Rows moved: the displacement baseline restarts from here.
+        st.epoch = store.epoch();
+        st.x0.assign(x.begin(), x.end());
+        st.y0.assign(y.begin(), y.end());
+      }
+    }
     ++st.steps_since;
     if (!due && policy_.every_steps > 0 && st.steps_since >= policy_.every_steps) due = true;
     if (!due && policy_.displacement_fraction > 0) {
@@ -57,6 +72,7 @@ void cell_sort::run(engine::step_context& ctx) {
     st.epoch = store.epoch();
     st.steps_since = 0;
     st.cell = grid_.cell_size();
+    st.next_id = store.next_id();
     st.x0.assign(x.begin(), x.end());
     st.y0.assign(y.begin(), y.end());
     ++sorts_[k];
@@ -92,6 +108,7 @@ void cell_sort::save_state(std::ostream& os) const {
     put(os, st.epoch);
     put(os, st.steps_since);
     put(os, st.cell);
+    put(os, st.next_id);
     put_vec(os, st.x0);
     put_vec(os, st.y0);
   }
@@ -108,6 +125,7 @@ void cell_sort::load_state(std::istream& is) {
     take(is, st.epoch);
     take(is, st.steps_since);
     take(is, st.cell);
+    take(is, st.next_id);
     take_vec(is, st.x0);
     take_vec(is, st.y0);
   }

@@ -6,9 +6,14 @@
 ///
 /// Reads/writes: every column of the sorted sets (structural: a barrier).
 /// Phase: sort.   Timing group: R(t) (it is part of the search cost).
-/// Trigger, per set: first call; any structural change by another system since the last sort; every N
-/// steps (N = `every_steps`, 0 = never by count); or when some particle moved more than
-/// `displacement_fraction` of a cell since the last sort (0 = never by displacement).
+/// Trigger, per set: first call; a structural change by another system that left more than
+/// `new_fraction` of the rows unsorted (rows created since the last sort, found by their ids; 0 = any
+/// structural change); every N steps (N = `every_steps`, 0 = never by count); or when some particle moved more
+/// than `displacement_fraction` of a cell since the last sort or structural change (0 = never by displacement).
+/// Choice: with new_fraction > 0 a split or an open-boundary exchange that adds a few rows no longer re-sorts
+/// the whole store (on DBDB at 0.005 m that was 10.5 % of the step: nearly every step splits); the new rows
+/// sit at the end of the store until the next sort, which only costs locality, never correctness (every
+/// neighbour pass bins the particles afresh).
 /// Equation: none (data layout only; results do not depend on it beyond round-off of summation order).
 
 #include <string>
@@ -23,6 +28,7 @@ namespace swsph::systems {
 struct cell_sort_policy {
   int every_steps = 20;              ///< re-sort every N steps (0: off)
   double displacement_fraction = 0.5;  ///< re-sort when a particle moved this fraction of a cell (0: off)
+  double new_fraction = 0.01;        ///< re-sort after a structural change that created this share of rows
 };
 
 /// The cell-sort system.
@@ -46,6 +52,7 @@ class cell_sort final : public engine::system {
     std::uint64_t epoch = 0;
     int steps_since = 0;
     real cell = 0;
+    std::uint64_t next_id = 0;  // the store's next id at the last sort: ids from it on are unsorted rows
     std::vector<real> x0, y0;
   };
   std::vector<std::string> sets_;

@@ -684,6 +684,7 @@ case_config load_case_text(const std::string& source, const std::string& path,
     c.friction_min_depth = t.positive("friction_min_depth", 1e-3);
     c.sort_every = read_count(t, "sort_every", 20, 0);
     c.sort_displacement = read_nonneg(t, "sort_displacement", 0.5);
+    c.sort_new_fraction = read_nonneg(t, "sort_new_fraction", 0.01);
     c.search_skin = t.positive("search_skin", 1.1);
     if (c.search_skin < 1) t.fail("search_skin", "a factor >= 1, got " + table_reader::fmt(c.search_skin));
     c.h_cap_factor = t.positive("h_cap_factor", 4.0);

@@ -13,7 +13,9 @@
 ///                | bell), stabiliser (riemann | lax_friedrichs | artificial_viscosity), muscl (bool, true),
 ///                viscosity_alpha (2.0), cfl (0.4), dt_max (s, 10), fixed_step (bool, false),
 ///                newton_tolerance (1e-3), newton_max_iterations (50), newton_every (1), h_over_dx (1.2),
-///                friction_min_depth (m, 1e-3), sort_every (20), sort_displacement (0.5), search_skin (1.1),
+///                friction_min_depth (m, 1e-3), sort_every (20), sort_displacement (0.5), sort_new_fraction
+///                (0.01: re-sort after a split/exchange that created more than this share of rows; 0 = after
+///                every structural change), search_skin (1.1),
 ///                h_cap_factor (4: h <= h_cap_factor·h0)
 ///   [bed]        profile = flat | plane | cosine_hump | paraboloid | file; spacing (m); h_over_dx (c_b, 1.2);
 ///                manning (0); x, y = extent (default: the domain plus two spacings); particles (flat only,
@@ -210,6 +212,7 @@ struct case_config {
   double friction_min_depth = 1e-3;     ///< friction floor
   int sort_every = 20;                  ///< cell re-sort every N steps
   double sort_displacement = 0.5;       ///< or when a particle moved this fraction of a cell
+  double sort_new_fraction = 0.01;      ///< or after a structural change that created this share of rows
   double search_skin = 1.1;             ///< neighbour-list skin
   double h_cap_factor = 4;              ///< h <= h_cap_factor·h0
   std::optional<bed_config> bed;        ///< bed particles (none: flat frictionless bed at 0)

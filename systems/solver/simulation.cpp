@@ -80,7 +80,8 @@ void register_solver_systems(engine::system_registry& r) {
            if (flag(p, "bed")) sets.push_back("bed");
            return std::make_unique<cell_sort>(sets, static_cast<real>(p.number("support", 2)),
                                               cell_sort_policy{static_cast<int>(p.number("every_steps", 20)),
-                                                               p.number("displacement_fraction", 0.5)});
+                                                               p.number("displacement_fraction", 0.5),
+                                                               p.number("new_fraction", 0.01)});
          }});
   r.add({"neighbour_search", "cell-linked CSR lists fluid->fluid/virtual/bed (seed Algorithm 3)", "builtin",
          [](const engine::parameters& p) {
@@ -212,6 +213,7 @@ engine::pipeline_recipe simulation::make_recipe(bool initialisation) {
   p.set("skin", static_cast<double>(st.search_skin));
   p.set("every_steps", static_cast<std::int64_t>(case_.sort_every));
   p.set("displacement_fraction", case_.sort_displacement);
+  p.set("new_fraction", case_.sort_new_fraction);
   const auto& sp = case_.splitting;
   const bool split = sp.enabled && !initialisation;
   if (split) {
