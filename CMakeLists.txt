@@ -28,7 +28,10 @@ endif()
 # Common compile settings for every swsph target.
 add_library(swsph_options INTERFACE)
 target_compile_options(swsph_options INTERFACE -Wall -Wextra -Wpedantic
-  $<$<CONFIG:Release>:-O3>)
+  $<$<CONFIG:Release>:-O3>
+  # sqrt and friends need not set errno (nothing reads it): the compiler may then inline them without a
+  # library fallback and vectorise loops that call them. Results are unchanged (IEEE sqrt either way).
+  -fno-math-errno)
 if(SWSPH_NATIVE)
   target_compile_options(swsph_options INTERFACE -march=native)
 endif()
