@@ -154,16 +154,26 @@ void open_boundary_exchange::run(engine::step_context& ctx) {
   const real rho_w = st.water_density, dm = static_cast<real>(st.dim);
 
   // Buffer → fluid, with a replacement buffer particle 2Δ_k upstream.
-  std::vector<std::uint32_t> near_fluid;
+  // Fluid within 4Δ_k of a boundary, binned in cells of the largest 4Δ_k: a nearest neighbour found in the
+  // 3x3 block within one cell is the nearest of all; otherwise every candidate is scanned.
+  near_fluid_.clear();
+  near_x_.clear();
+  near_y_.clear();
+  double reach = 0;
+  for (const auto& b : obs) reach = std::max(reach, 4 * b.spacing);
   for (std::uint32_t i = 0; i < f.x.size(); ++i)
     if (flag_[i] == 0)
       for (std::size_t b = 0; b < nb; ++b) {
         const double xi = frames[b].xi(f.x[i], f.y[i]);
         if (xi < 4 * obs[b].spacing) {
-          near_fluid.push_back(i);
+          near_fluid_.push_back(i);
+          near_x_.push_back(f.x[i]);
+          near_y_.push_back(f.y[i]);
           break;
         }
       }
+  fluid_grid_.build(near_x_, near_y_, static_cast<real>(reach), ctx.par(), "fluid near open boundaries");
+  const real cell2 = fluid_grid_.cell_size() * fluid_grid_.cell_size();
   for (std::size_t k = 0; k < o.x.size(); ++k) {
     if (!alive[k]) continue;
     const auto& b = obs[ok[k]];
@@ -173,13 +183,17 @@ void open_boundary_exchange::run(engine::step_context& ctx) {
     // Nearest fluid particle: the template of the new one's other columns.
     std::size_t best = f.x.size();
     real best_r2 = 0;
-    for (auto i : near_fluid) {
+    auto consider = [&](std::uint32_t k2) {
+      const std::uint32_t i = near_fluid_[k2];
       const real dx = f.x[i] - c.x, dy = f.y[i] - c.y, r2 = dx * dx + dy * dy;
-      if (best == f.x.size() || r2 < best_r2) {
+      if (best == f.x.size() || r2 < best_r2 || (r2 == best_r2 && i < best)) {
         best = i;
         best_r2 = r2;
       }
-    }
+    };
+    fluid_grid_.for_each_candidate(c.x, c.y, consider);
+    if (best == f.x.size() || best_r2 > cell2)
+      for (std::uint32_t k2 = 0; k2 < near_fluid_.size(); ++k2) consider(k2);
     carried cf = o.at(k);
     cf.d0 = cf.d;  // the fluid's reference state is the one it enters with
     auto init_fluid = [cf, rho_w, dm](engine::particle_store& s, std::size_t r) {

@@ -51,6 +51,9 @@ class open_boundary_exchange final : public engine::system {
   open_boundary_flux* flux_ = nullptr;  // the world's resource
   std::vector<std::uint8_t> flag_;
   engine::cell_grid grid_;  // buffer particles, cells of the largest δ_min
+  std::vector<std::uint32_t> near_fluid_;  // fluid within 4Δ_k of a boundary: templates of new fluid
+  std::vector<real> near_x_, near_y_;
+  engine::cell_grid fluid_grid_;           // near_fluid_ binned
 };
 
 }  // namespace swsph::systems
