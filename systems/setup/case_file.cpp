@@ -764,9 +764,9 @@ case_config load_case_text(const std::string& source, const std::string& path,
     table_reader t(path, "bed", *tab);
     bed_config b;
     b.profile = t.text("profile").value_or("");
-    if (b.profile != "flat" && b.profile != "plane" && b.profile != "cosine_hump" && b.profile != "paraboloid" &&
-        b.profile != "file")
-      t.fail("profile", "flat, plane, cosine_hump, paraboloid or file, got '" + b.profile + "'");
+    if (b.profile != "flat" && b.profile != "plane" && b.profile != "blocks" && b.profile != "cosine_hump" &&
+        b.profile != "paraboloid" && b.profile != "file")
+      t.fail("profile", "flat, plane, blocks, cosine_hump, paraboloid or file, got '" + b.profile + "'");
     b.h_over_dx = t.positive("h_over_dx", 1.2);
     b.manning = read_nonneg(t, "manning", 0.0);
     if (b.profile == "file") {
@@ -788,6 +788,31 @@ case_config load_case_text(const std::string& source, const std::string& path,
     if (b.profile == "flat") {
       b.elevation = t.number("elevation", "an elevation in m").value_or(0.0);
       b.particles = read_bool(t, *tab, "particles", false);
+    }
+    if (b.profile == "blocks") {
+      b.elevation = t.number("elevation", "the base elevation in m").value_or(0.0);
+      t.mark("block");
+      auto* node = tab->get("block");
+      auto* arr = node ? node->as_array() : nullptr;
+      if (!arr || !arr->is_array_of_tables() || arr->empty()) t.fail("block", "one or more [[bed.block]] tables");
+      for (std::size_t k = 0; k < arr->size(); ++k) {
+        table_reader bt(path, "bed.block[" + std::to_string(k) + "]", *(*arr)[k].as_table());
+        bed_config::block blk{};
+        auto x = bt.range("x");
+        if (!x) bt.fail("x", "an array [min, max] (the key is missing)");
+        std::tie(blk.x_min, blk.x_max) = *x;
+        if (two_d) {
+          auto y = bt.range("y");
+          if (!y) bt.fail("y", "an array [min, max] (the key is missing)");
+          std::tie(blk.y_min, blk.y_max) = *y;
+        } else {
+          blk.y_min = -1;
+          blk.y_max = 1;
+        }
+        blk.height = bt.positive("height");
+        bt.finish();
+        b.blocks.push_back(blk);
+      }
     }
     if (b.profile == "plane") {
       b.elevation = t.number("elevation", "the elevation at x = y = 0 in m").value_or(0.0);

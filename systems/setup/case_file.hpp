@@ -17,11 +17,13 @@
 ///                (0.01: re-sort after a split/exchange that created more than this share of rows; 0 = after
 ///                every structural change), search_skin (1.1),
 ///                h_cap_factor (4: h <= h_cap_factor·h0)
-///   [bed]        profile = flat | plane | cosine_hump | paraboloid | file; spacing (m); h_over_dx (c_b, 1.2);
+///   [bed]        profile = flat | plane | blocks | cosine_hump | paraboloid | file; spacing (m); h_over_dx (c_b, 1.2);
 ///                manning (0); x, y = extent (default: the domain plus two spacings); particles (flat only,
 ///                default false: a flat bed is applied exactly without bed particles; true generates them as
 ///                the seed does, same results up to round-off, slower);
 ///                flat: elevation; plane: elevation (b at x = y = 0), slope = [∂b/∂x, ∂b/∂y] (1-D: a number);
+///                blocks: elevation (base) and [[bed.block]] x = [min, max], y = [min, max] (2-D), height (m > 0):
+///                rectangles raised above the base, e.g. an obstacle the flow may overtop;
 ///                cosine_hump: centre, width, height (b = height/2·(1 + cos(2π(x−centre)/width))
 ///                for |x − centre| < width/2, in x); paraboloid: centre = [x, y], radius (a), height (z0)
 ///                (b = z0 r²/a²); file: file = "bed.csv" (columns x, y, elevation, manning, spacing; relative to
@@ -95,7 +97,7 @@ struct wall_segment {
 
 /// The bed definition.
 struct bed_config {
-  std::string profile;                     ///< flat | plane | cosine_hump | paraboloid | file
+  std::string profile;                     ///< flat | plane | blocks | cosine_hump | paraboloid | file
   double spacing = 0;                      ///< bed particle spacing
   double h_over_dx = 1.2;                  ///< c_b
   double manning = 0;                      ///< n
@@ -106,6 +108,11 @@ struct bed_config {
   double width = 0, height = 0, radius = 0;  ///< hump width/height; paraboloid radius a and height z0
   std::string file;                        ///< file profile: path resolved against the case folder
   bool particles = false;                  ///< flat: generate bed particles anyway (as the seed does)
+  /// blocks: rectangles raised by `height` above the base elevation (overtoppable obstacles).
+  struct block {
+    double x_min, x_max, y_min, y_max, height;
+  };
+  std::vector<block> blocks;               ///< blocks profile
 };
 
 /// The analytical or measured reference a case is compared with.

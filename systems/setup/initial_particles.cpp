@@ -99,6 +99,12 @@ void generate_fluid(const case_config& c, engine::particle_store& fluid,
 double bed_profile(const bed_config& b, double x, double y) {
   if (b.profile == "flat") return b.elevation;
   if (b.profile == "plane") return b.elevation + b.slope_x * x + b.slope_y * y;
+  if (b.profile == "blocks") {
+    double e = b.elevation;
+    for (const auto& k : b.blocks)
+      if (x >= k.x_min && x <= k.x_max && y >= k.y_min && y <= k.y_max) e += k.height;
+    return e;
+  }
   if (b.profile == "cosine_hump") {
     const double s = x - b.centre_x;
     return std::abs(s) < 0.5 * b.width ? 0.5 * b.height * (1 + std::cos(2 * std::numbers::pi * s / b.width)) : 0.0;

@@ -87,3 +87,7 @@ swsph_case_test(dbdb_merging_coarse dbdb/case_dx0.005_merging.toml
 swsph_case_test(channel_supercritical channel_supercritical/case.toml CHECKS
   "depth_max_rel_error<0.02" "discharge_mean_rel_error<0.02" "inlet_min_spacing_ratio>0.5" "wall_crossings<0.5"
   "mass_relative_drift<1e-12")
+# The box as an overtoppable bed block (see cases/box_obstacle/README.md): every gauge as good as or better
+# than the solid box except H4 (within 0.2 points), mass exact, no wall crossing.
+swsph_case_test(box_obstacle_bed_block box_obstacle/case_bed_block.toml LABEL validation CHECKS
+  "h1_nmae<0.10" "h2_nmae<0.11" "h3_nmae<0.08" "h4_nmae<0.05" "wall_crossings<0.5" "mass_relative_drift<1e-12")
