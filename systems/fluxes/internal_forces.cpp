@@ -101,63 +101,49 @@ void force_loop(engine::parallel& par, const fluid_view& f, const engine::neighb
       ayi -= coef * s.ey;
       Di += f.m[j] / f.rho[j] * ((f.u[i] - f.u[j]) * s.ex + (f.v[i] - f.v[j]) * s.ey) * dwi;
     }
+    // A one-way source (mirror image or buffer particle): kernel h_i for both halves, no reconstruction,
+    // its own state as the left state (scheme.md §11.4, §11.5).
+    auto one_way = [&](real dx, real dy, real ms, real us, real vs, real ds, real rhos, real ps, real cs, real hs) {
+      const real r2 = dx * dx + dy * dy;
+      if (r2 >= reach_i2 || r2 <= real(1e-18)) return;
+      const real r = std::sqrt(r2);
+      const real dw = kern.dw(r, hi, dim);
+      pair_state s;
+      s.r = r;
+      s.ex = dx / r;
+      s.ey = dy / r;
+      s.ulx = us;
+      s.uly = vs;
+      s.urx = f.u[i];
+      s.ury = f.v[i];
+      s.dl = ds;
+      s.dr = f.d[i];
+      s.rho_i = f.rho[i];
+      s.rho_j = rhos;
+      s.p_i = pi_i;
+      s.p_j = ps;
+      s.c_bar = std::max(ci, cs);
+      s.h_bar = real(0.5) * (hi + hs);
+      const auto c = stab(s, k);
+      const real coef = ms * (c.ci + c.cj) * dw;
+      axi -= coef * s.ex;
+      ayi -= coef * s.ey;
+      Di += ms / rhos * ((f.u[i] - us) * s.ex + (f.v[i] - vs) * s.ey) * dw;
+    };
     if (fv) {
+      // Images carry the particle's own depth, density, Ω and wave speed.
       const image_source src{f.x[i], f.y[i], f.u[i], f.v[i], hi, f.h0[i], f.mref[i]};
       for_each_image(vv, *fv, i, src, image_factor, [&](const mirror_image& im) {
-        const real dx = f.x[i] - im.x, dy = f.y[i] - im.y;
-        const real r2 = dx * dx + dy * dy;
-        if (r2 >= reach_i2 || r2 <= real(1e-18)) return;
-        const real r = std::sqrt(r2);
-        const real dw = kern.dw(r, hi, dim);
-        pair_state s;
-        s.r = r;
-        s.ex = dx / r;
-        s.ey = dy / r;
-        s.ulx = im.u;  // left = image
-        s.uly = im.v;
-        s.urx = f.u[i];
-        s.ury = f.v[i];
-        s.dl = s.dr = f.d[i];
-        s.rho_i = s.rho_j = f.rho[i];
-        s.p_i = s.p_j = pi_i;
-        s.c_bar = ci;
-        s.h_bar = hi;
-        const auto c = stab(s, k);
-        const real coef = im.mass * (c.ci + c.cj) * dw;
-        axi -= coef * s.ex;
-        ayi -= coef * s.ey;
-        Di += im.mass / f.rho[i] * ((f.u[i] - im.u) * s.ex + (f.v[i] - im.v) * s.ey) * dw;
+        one_way(f.x[i] - im.x, f.y[i] - im.y, im.mass, im.u, im.v, f.d[i], f.rho[i], pi_i, ci, hi);
       });
     }
     if (bv.list)
       for (auto o : bv.list->of(i)) {
-        const real dx = f.x[i] - bv.x[o], dy = f.y[i] - bv.y[o];
-        const real r2 = dx * dx + dy * dy;
-        if (r2 >= reach_i2 || r2 <= real(1e-18)) continue;
-        const real r = std::sqrt(r2);
-        const real dw = kern.dw(r, hi, dim);
+        // Buffer particles: Ω_o = 1, so 1/(Ω ρ²) = 1/ρ_o².
         const real rho_o = k.rho_w * bv.d[o];
-        pair_state s;
-        s.r = r;
-        s.ex = dx / r;
-        s.ey = dy / r;
-        s.ulx = bv.u[o];  // left = buffer particle, not reconstructed
-        s.uly = bv.v[o];
-        s.urx = f.u[i];
-        s.ury = f.v[i];
-        s.dl = bv.d[o];
-        s.dr = f.d[i];
-        s.rho_i = f.rho[i];
-        s.rho_j = rho_o;
-        s.p_i = pi_i;
-        s.p_j = 1 / (rho_o * rho_o);  // Ω_o = 1
-        s.c_bar = std::max(ci, std::sqrt(k.g * bv.d[o]) + std::sqrt(bv.u[o] * bv.u[o] + bv.v[o] * bv.v[o]));
-        s.h_bar = real(0.5) * (hi + bv.h[o]);
-        const auto c = stab(s, k);
-        const real coef = bv.m[o] * (c.ci + c.cj) * dw;
-        axi -= coef * s.ex;
-        ayi -= coef * s.ey;
-        Di += bv.m[o] / rho_o * ((f.u[i] - bv.u[o]) * s.ex + (f.v[i] - bv.v[o]) * s.ey) * dw;
+        const real c_o = std::sqrt(k.g * bv.d[o]) + std::sqrt(bv.u[o] * bv.u[o] + bv.v[o] * bv.v[o]);
+        one_way(f.x[i] - bv.x[o], f.y[i] - bv.y[o], bv.m[o], bv.u[o], bv.v[o], bv.d[o], rho_o,
+                1 / (rho_o * rho_o), c_o, bv.h[o]);
       }
     ax[i] = axi;
     ay[i] = dim == 2 ? ayi : real(0);
