@@ -91,16 +91,17 @@ void open_boundary_exchange::run(engine::step_context& ctx) {
   for (const auto& b : obs) frames.emplace_back(b);
   const std::size_t nb = obs.size();
 
-  // Fluid: 0 stays, 1 + b leaves through boundary b, 255 leaves the domain box.
+  // Fluid: 0 stays, 1 + b leaves through boundary b, `outside` leaves the domain box.
+  constexpr std::uint32_t outside = UINT32_MAX;
   flag_.assign(f.x.size(), 0);
   engine::parallel_for(ctx.par(), f.x.size(), [&](std::size_t i) {
     if (f.x[i] < x_min_ || f.x[i] > x_max_ || f.y[i] < y_min_ || f.y[i] > y_max_) {
-      flag_[i] = 255;
+      flag_[i] = outside;
       return;
     }
     for (std::size_t b = 0; b < nb; ++b)
       if (frames[b].xi(f.x[i], f.y[i]) < 0 && frames[b].lateral(frames[b].zeta(f.x[i], f.y[i]))) {
-        flag_[i] = static_cast<std::uint8_t>(1 + b);
+        flag_[i] = static_cast<std::uint32_t>(1 + b);
         return;
       }
   });
@@ -230,7 +231,7 @@ void open_boundary_exchange::run(engine::step_context& ctx) {
     cmd.destroy("fluid", f.id[i]);
     flux.outflow_mass += static_cast<double>(f.m[i]);
     ++flux.left;
-    if (flag_[i] == 255) continue;
+    if (flag_[i] == outside) continue;
     const std::uint32_t bi = flag_[i] - 1u;
     const auto& b = obs[bi];
     carried c = f.at(i);

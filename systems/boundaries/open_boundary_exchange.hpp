@@ -49,7 +49,7 @@ class open_boundary_exchange final : public engine::system {
  private:
   double x_min_, x_max_, y_min_, y_max_;
   open_boundary_flux* flux_ = nullptr;  // the world's resource
-  std::vector<std::uint8_t> flag_;
+  std::vector<std::uint32_t> flag_;  // per fluid particle: stays, leaves through a boundary, leaves the box
   engine::cell_grid grid_;  // buffer particles, cells of the largest δ_min
   std::vector<std::uint32_t> near_fluid_;  // fluid within 4Δ_k of a boundary: templates of new fluid
   std::vector<real> near_x_, near_y_;

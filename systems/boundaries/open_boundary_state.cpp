@@ -128,9 +128,10 @@ void open_boundary_state::run(engine::step_context& ctx) {
 
   // Fluid particles within reach of some boundary's buffer zone (|ξ| < reach, lateral range ± reach), binned
   // in cells of side `reach` so each buffer particle visits its 3x3 block only.
+  std::vector<boundary_frame> frames;
+  for (const auto& b : obs) frames.emplace_back(b);
   flag_.assign(fx.size(), 0);
-  for (std::size_t b = 0; b < obs.size(); ++b) {
-    const boundary_frame fr(obs[b]);
+  for (const auto& fr : frames) {
     engine::parallel_for(ctx.par(), fx.size(), [&](std::size_t i) {
       const double xi = fr.xi(fx[i], fy[i]), z = fr.zeta(fx[i], fy[i]);
       if (xi < reach && xi > -reach && z > -reach && z < fr.length + reach) flag_[i] = 1;
@@ -149,7 +150,7 @@ void open_boundary_state::run(engine::step_context& ctx) {
   with_kernel(st.kernel, [&](auto kern) {
     engine::parallel_for(ctx.par(), ox.size(), [&](std::size_t o) {
       const auto& b = obs[ok[o]];
-      const boundary_frame fr(b);
+      const auto& fr = frames[ok[o]];
       const real ho = 2 * oh[o], r2max = kappa * kappa * ho * ho;
       double sw = 0, sd = 0, su = 0, sv = 0, shu = 0, shv = 0;
       grid_.for_each_candidate(ox[o], oy[o], [&](std::uint32_t k) {
