@@ -96,6 +96,13 @@ void depth_newton::run(engine::step_context& ctx) {
             tally out;
             real r_i = rho[i], h_i = law(i, r_i);
             const real hcap = st.h_cap_factor * h0[i];
+            // At the cap h no longer follows ρ, so S does not depend on ρ and the exact Newton step for
+            // ρ − S = 0 is ρ = S. The variable-h step would use α, which assumes dh/dρ ≠ 0: there its map has
+            // slope 1 − d_m ρ/α at the root, so for Ω = α/(d_m ρ) < ½ (a thin particle with few neighbours)
+            // it oscillates with growing amplitude and can end on a depth far below the particle's own kernel
+            // term (seen at the dry front of box_obstacle at 0.002 m: d = 1e-5 m, 1/ρ² = 7e3, neighbours shot
+            // off at 50 m/s).
+            bool capped = h_i >= hcap;
             h_i = std::min(h_i, hcap);
             bool fixed_point = false;
             for (int k = 0; k <= st.newton_max_iterations; ++k) {
@@ -134,7 +141,7 @@ void depth_newton::run(engine::step_context& ctx) {
                 }
               const real R = r_i - S;
               const real err = std::abs(R) / r_i;
-              real next = fixed_point ? S : r_i * (1 - dm * R / (dm * R + alpha));
+              real next = fixed_point || capped ? S : r_i * (1 - dm * R / (dm * R + alpha));
               if (!fixed_point && !(next > 0 && std::isfinite(next))) {
                 fixed_point = true;
                 ++out.fallbacks;
@@ -144,7 +151,9 @@ void depth_newton::run(engine::step_context& ctx) {
               // last positive density rather than produce a negative depth.
               if (!(next > 0 && std::isfinite(next))) next = r_i;
               r_i = next;
-              h_i = std::min(fixed_point ? std::max(h0[i], law(i, r_i)) : law(i, r_i), hcap);
+              h_i = fixed_point ? std::max(h0[i], law(i, r_i)) : law(i, r_i);
+              capped = h_i >= hcap;
+              h_i = std::min(h_i, hcap);
               ++out.iterations;
               if (err <= st.newton_tolerance) break;
             }

@@ -1,7 +1,8 @@
 // Proves that depth_newton (scheme.md §9.1-9.2) recovers the depth of a uniform 1-D and 2-D lattice in a few
 // Newton iterations, that its update uses the exact derivative F' = (d_m R + α)/(d_m ρ) of F = ρ − S(ρ)
 // (Appendix A.3, checked by finite differences), that an isolated particle falls back to a finite positive
-// depth with h ≤ h_cap·h0, and that the results are bit-identical under every backend and thread count.
+// depth with h ≤ h_cap·h0, that a thin particle at the cap converges to ρ = S(h_cap) at once, and that the
+// results are bit-identical under every backend and thread count.
 #include <doctest/doctest.h>
 
 #include <algorithm>
@@ -222,7 +223,51 @@ void check_derivative(int dim) {
   }
 }
 
+/// A thin particle with h at the cap: a centre particle with four neighbours at 1.8 h_cap (Ω ≈ 0.1, as at a
+/// dry front) starting from ρ = 0.02 ρ_ref, so h(ρ) is far above the cap. There S does not depend on ρ and the
+/// solve must give ρ = S(h_cap) at once: no fallback, at most two updates per round. (The variable-h Newton
+/// step has slope 1 − d_m ρ/α at the root there and oscillates with growing amplitude: before the fix this
+/// configuration took the fallback.)
+void check_capped() {
+  const int dim = 2;
+  const auto st = settings(dim);
+  const real hcap = st.h_cap_factor * st.h_over_dx * spacing;
+  const real r = real(1.8) * hcap;
+  const std::vector<real> x{0, r, -r, 0, 0}, y{0, 0, 0, r, -r};
+  std::vector<real> ref;
+  for (auto [backend, threads] : test::all_runs()) {
+    CAPTURE(engine::backend_name(backend));
+    CAPTURE(threads);
+    engine::world w;
+    test::put_settings(w, st);
+    auto& f = test::add_fluid(w, x.size());
+    test::still_water(f, x, y, spacing, spacing * spacing, depth0, st);
+    w.clock().dt = 0;
+    auto rho = f.get<density>();
+    std::fill(rho.begin(), rho.end(), static_cast<real>(0.02 * st.water_density * depth0));
+    engine::pipeline p;
+    build(p, st);
+    engine::profiler prof;
+    test::run_pipeline(w, p, backend, threads, &prof);
+    const auto& c = prof.counters();
+    auto h = f.get<smoothing_length>(), m = f.get<mass>();
+    const systems::cubic_spline k;
+    const double S = m[0] * k.w(0, hcap, dim) + 4 * m[1] * k.w(r, hcap, dim);
+    CHECK(h[0] == doctest::Approx(hcap));
+    CHECK(rho[0] == doctest::Approx(S).epsilon(sizeof(real) == 8 ? 1e-12 : 1e-5));
+    CHECK(rho[0] > m[0] * k.w(0, hcap, dim));  // never below the particle's own kernel term
+    const double fallbacks = c.count("newton_fallbacks") ? c.at("newton_fallbacks").total : 0.0;
+    CHECK(fallbacks == 0);  // a counter is reported only when it is not zero
+    REQUIRE(c.count("newton_max_iterations") == 1);
+    CHECK(c.at("newton_max_iterations").total <= 2);
+    if (ref.empty()) ref.assign(rho.begin(), rho.end());
+    else CHECK(std::equal(rho.begin(), rho.end(), ref.begin()));
+  }
+}
+
 }  // namespace
+
+TEST_CASE("a particle with h at the cap takes rho = S(h_cap) at once, with no fallback") { check_capped(); }
 
 TEST_CASE("2-D lattice converges to its depth in a few iterations; isolated particle stays finite") {
   check_lattice(2);
