@@ -197,8 +197,13 @@ void open_boundary_exchange::run(engine::step_context& ctx) {
       for (std::uint32_t k2 = 0; k2 < near_fluid_.size(); ++k2) consider(k2);
     carried cf = o.at(k);
     cf.d0 = cf.d;  // the fluid's reference state is the one it enters with
-    auto init_fluid = [cf, rho_w, dm](engine::particle_store& s, std::size_t r) {
+    auto init_fluid = [cf, rho_w, dm, flat = flat_bed_, fb = flat_elevation_, fn = flat_manning_](
+                          engine::particle_store& s, std::size_t r) {
       put_carried(s, r, cf, rho_w);
+      if (flat) {
+        s.get<bed_elevation>()[r] = fb;
+        s.get<manning>()[r] = fn;
+      }
       const carried& c = cf;
       s.get<reference_mass>()[r] = c.m;
       s.get<search_smoothing_length>()[r] = c.h;

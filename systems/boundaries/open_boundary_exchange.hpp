@@ -9,7 +9,10 @@
 ///   buffer → fluid: a buffer particle with ξ > 0 becomes a fluid particle (m_ref = m, h0 = h, d0 = d,
 ///     ρ = ρw d, α = d_m ρ, D = 0), and a replacement buffer particle is placed at ξ − 2Δ_k unless one lies
 ///     within δ_min; the new fluid particle starts as a copy of its nearest fluid neighbour, so every other
-///     column (bed data, a plug-in's concentration) gets a zero-gradient inflow value.
+///     column (bed data, a plug-in's concentration) gets a zero-gradient inflow value. With no fluid within
+///     4Δ_k of any boundary (inflow into a dry domain) the columns start at zero, except the bed of a flat
+///     bed applied without bed particles (set_flat_bed): its elevation and Manning coefficient. With bed
+///     particles the next bed_interpolation sets the bed columns.
 ///   buffer deletion: ξ < −2Δ_k, outside the lateral range, or within δ_min of a buffer particle earlier in
 ///     index order.
 /// Every created and removed fluid mass is tallied (open_boundaries/flux): total fluid mass = initial +
@@ -45,9 +48,18 @@ class open_boundary_exchange final : public engine::system {
   void run(engine::step_context& ctx) override;
   void save_state(std::ostream& os) const override;
   void load_state(std::istream& is) override;
+  /// The case's bed is flat and applied without bed particles: new fluid gets this elevation and Manning
+  /// coefficient (and no slope or curvature), with or without a fluid neighbour to copy.
+  void set_flat_bed(double elevation, double manning) {
+    flat_bed_ = true;
+    flat_elevation_ = static_cast<real>(elevation);
+    flat_manning_ = static_cast<real>(manning);
+  }
 
  private:
   double x_min_, x_max_, y_min_, y_max_;
+  bool flat_bed_ = false;
+  real flat_elevation_ = 0, flat_manning_ = 0;
   open_boundary_flux* flux_ = nullptr;  // the world's resource
   std::vector<std::uint32_t> flag_;  // per fluid particle: stays, leaves through a boundary, leaves the box
   engine::cell_grid grid_;  // buffer particles, cells of the largest δ_min

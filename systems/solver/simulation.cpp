@@ -147,8 +147,11 @@ void register_solver_systems(engine::system_registry& r) {
          [](const engine::parameters&) { return std::make_unique<open_boundary_motion>(); }});
   r.add({"open_boundary_exchange", "fluid <-> buffer conversion, creation, deletion, mass tally (§16.4)",
          "builtin", [](const engine::parameters& p) {
-           return std::make_unique<open_boundary_exchange>(p.number("x_min", 0), p.number("x_max", 0),
-                                                           p.number("y_min", 0), p.number("y_max", 0));
+           auto e = std::make_unique<open_boundary_exchange>(p.number("x_min", 0), p.number("x_max", 0),
+                                                             p.number("y_min", 0), p.number("y_max", 0));
+           if (p.integer("flat_bed", 0))
+             e->set_flat_bed(p.number("flat_bed_elevation", 0), p.number("flat_bed_manning", 0));
+           return e;
          }});
   r.add({"split_velocity", "per-family velocity rescale after a split (momentum exact)", "builtin",
          [](const engine::parameters&) { return std::make_unique<split_velocity>(); }});
@@ -205,6 +208,13 @@ engine::pipeline_recipe simulation::make_recipe(bool initialisation) {
   p.set("bed", static_cast<std::int64_t>(has_bed()));
   p.set("bed_data", static_cast<std::int64_t>(has_bed_data()));
   p.set("open", static_cast<std::int64_t>(has_open_boundaries()));
+  // A flat bed applied without bed particles: new fluid at an inflow with no fluid near it takes its
+  // elevation and Manning coefficient from here (there is no bed interpolation to set them).
+  p.set("flat_bed", static_cast<std::int64_t>(has_bed_data() && !has_bed()));
+  if (has_bed_data() && !has_bed()) {
+    p.set("flat_bed_elevation", case_.bed->elevation);
+    p.set("flat_bed_manning", case_.bed->manning);
+  }
   p.set("x_min", case_.x_min);
   p.set("x_max", case_.x_max);
   p.set("y_min", case_.y_min);

@@ -174,3 +174,36 @@ TEST_CASE("a tabulated inflow discharge drives the inflow mass") {
     }
   CHECK(inflow == 20);
 }
+
+TEST_CASE("inflow into a dry flat bed without bed particles: new fluid gets the bed's elevation and Manning n") {
+  engine::system_registry reg;
+  systems::register_solver_systems(reg);
+  const std::string path = std::string(SWSPH_SOURCE_DIR) + "/tests/data/open_boundary_series/case.toml";
+  auto cfg = systems::load_case(path);
+  // The fluid starts far from the inflow and there is no outflow: no fluid lies within 4Δ of a boundary to
+  // copy. The flat bed is raised and rough.
+  cfg.fluid.front().x_min = 0.6;
+  cfg.open_boundaries.resize(1);
+  cfg.bed->elevation = 0.05;
+  cfg.bed->manning = 0.02;
+  auto& in = cfg.open_boundaries.front();
+  in.times = {0.0};
+  in.depth = {0.1};
+  in.velocity = {0.3};
+  in.discharge = {none};
+  systems::simulation sim(cfg, engine::backend_kind::openmp, test::test_threads(), reg);
+  sim.initialise();
+  sim.advance_to(0.3);
+  REQUIRE(sim.open_boundary_mass().first > 0);
+  auto& f = sim.world().set("fluid");
+  auto x = f.get<components::position_x>();
+  auto b = f.get<components::bed_elevation>();
+  auto n = f.get<components::manning>();
+  std::size_t near_inflow = 0;
+  for (std::size_t i = 0; i < f.size(); ++i) {
+    if (x[i] < 0.3) ++near_inflow;
+    CHECK(static_cast<double>(b[i]) == doctest::Approx(0.05));
+    CHECK(static_cast<double>(n[i]) == doctest::Approx(0.02));
+  }
+  CHECK(near_inflow > 0);
+}
