@@ -1,10 +1,11 @@
 # Case regressions and validations: each runs `swsph run` on a bundled case and checks metrics.json.
-# Short ones run in the default suite; long ones carry the label `validation` (ctest -L validation).
+# Short ones run in the default suite; long ones carry the label `validation` (ctest -L validation), and the
+# ones that take hours also the label `long` (ctest -L validation -LE long skips them, ctest -L long runs them).
 set(CASES ${PROJECT_SOURCE_DIR}/cases)
 
-# swsph_case_test(NAME CASE [LABEL validation] [ARGS --set a=b ...] CHECKS "m<v" ...)
+# swsph_case_test(NAME CASE [LABEL validation [long]] [TIMEOUT s] [ARGS --set a=b ...] CHECKS "m<v" ...)
 function(swsph_case_test name case)
-  cmake_parse_arguments(C "" "LABEL" "ARGS;CHECKS" ${ARGN})
+  cmake_parse_arguments(C "" "TIMEOUT" "LABEL;ARGS;CHECKS" ${ARGN})
   add_test(NAME case_${name}
            COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:swsph> -DCASE=${CASES}/${case}
                    -DOUT=${CMAKE_CURRENT_BINARY_DIR}/${name} "-DARGS=${C_ARGS}" "-DCHECKS=${C_CHECKS}"
@@ -13,7 +14,10 @@ function(swsph_case_test name case)
   # two cores, where the oversubscribed OpenMP barriers made each run 3-4x slower.
   set_tests_properties(case_${name} PROPERTIES PROCESSORS 2)
   if(C_LABEL)
-    set_tests_properties(case_${name} PROPERTIES LABELS ${C_LABEL})
+    set_tests_properties(case_${name} PROPERTIES LABELS "${C_LABEL}")
+  endif()
+  if(C_TIMEOUT)
+    set_tests_properties(case_${name} PROPERTIES TIMEOUT ${C_TIMEOUT})
   endif()
 endfunction()
 
@@ -54,12 +58,21 @@ swsph_case_test(dbdb dbdb/case.toml LABEL validation CHECKS
   "particles_initial>4373" "particles_initial<4375" "splits_total>0" "wall_crossings<0.5" "mass_relative_drift<1e-12")
 swsph_case_test(dbdb_dx0.010 dbdb/case_dx0.010.toml LABEL validation CHECKS
   "particles_initial>9800" "particles_initial<9802" "splits_total>0" "wall_crossings<0.5" "mass_relative_drift<1e-12")
+swsph_case_test(dbdb_dx0.005 dbdb/case_dx0.005.toml LABEL validation long TIMEOUT 3600 CHECKS
+  "particles_initial>38800" "particles_initial<38802" "splits_total>0" "wall_crossings<0.5" "mass_relative_drift<1e-12")
 # Box obstacle vs the MARIN gauges (goal at 0.01 m: NMAE <= 10 % for H2 and H4; see the case README for
 # what is reached).
 swsph_case_test(box_obstacle_short box_obstacle/case.toml ARGS --set time.end=0.5 CHECKS
   "particles_initial>12422" "particles_initial<12424" "wall_crossings<0.5" "mass_relative_drift<1e-12")
 swsph_case_test(box_obstacle box_obstacle/case.toml LABEL validation CHECKS
   "h4_nmae<0.10" "h2_nmae<0.15" "h1_nmae<0.15" "h3_nmae<0.15" "h2_arrival_error_s<0.1" "h2_arrival_error_s>-0.1"
+  "wall_crossings<0.5" "mass_relative_drift<1e-12")
+# The finer spacings (hours on 2 cores; see the case README for the measured errors and wall times).
+swsph_case_test(box_obstacle_dx0.005 box_obstacle/case_dx0.005.toml LABEL validation long TIMEOUT 7200 CHECKS
+  "particles_initial>49445" "particles_initial<49447" "h4_nmae<0.10" "h2_nmae<0.15" "h1_nmae<0.15" "h3_nmae<0.15"
+  "wall_crossings<0.5" "mass_relative_drift<1e-12")
+swsph_case_test(box_obstacle_dx0.002 box_obstacle/case_dx0.002.toml LABEL validation long TIMEOUT 21600 CHECKS
+  "particles_initial>308114" "particles_initial<308116" "h4_nmae<0.10" "h2_nmae<0.15" "h1_nmae<0.15" "h3_nmae<0.15"
   "wall_crossings<0.5" "mass_relative_drift<1e-12")
 
 # Open boundaries. Uniform channel flow at normal depth (goal: error <= 2 % over a long run, no clumping at
