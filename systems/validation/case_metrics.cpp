@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdlib>
 #include <fstream>
 #include <numeric>
 #include <sstream>
@@ -151,20 +152,50 @@ void case_metrics::gauges(simulation& sim, double t, bool final) {
     for (const auto& col : case_.output.gauge_columns)
       row.push_back(wet ? sampler_.weighted(g.x, g.y, f.column_data<real>(col)) / weight : 0.0);
   }
+  if (!out_dir_.empty()) write_gauge_row(row);
   gauge_rows_.push_back(std::move(row));
-  if (!final) return;
-  if (!out_dir_.empty()) {
-    std::ofstream csv(csv_path("gauges.csv"));
-    csv << "time";
-    for (const auto& g : case_.gauges) {
-      csv << "," << g.name << "_depth," << g.name << "_surface," << g.name << "_u," << g.name << "_v";
-      for (const auto& col : case_.output.gauge_columns) csv << "," << g.name << "_" << col;
-    }
-    csv << "\n";
-    for (const auto& r : gauge_rows_)
-      for (std::size_t k = 0; k < r.size(); ++k) csv << r[k] << (k + 1 < r.size() ? "," : "\n");
+  if (final && case_.reference.type == "gauges") compare_gauges();
+}
+
+// gauges.csv grows by one flushed row per output, so a run that stops early (killed, or an error mid-run)
+// keeps its series. The first row of a run that starts after t = 0 (a restart) into a directory whose
+// gauges.csv has the same header first takes over that file's rows before its own time, so the series and
+// the gauge metrics continue across the restart.
+void case_metrics::write_gauge_row(const std::vector<double>& row) {
+  std::string header = "time";
+  for (const auto& g : case_.gauges) {
+    header += "," + g.name + "_depth," + g.name + "_surface," + g.name + "_u," + g.name + "_v";
+    for (const auto& col : case_.output.gauge_columns) header += "," + g.name + "_" + col;
   }
-  if (case_.reference.type == "gauges") compare_gauges();
+  const std::string path = csv_path("gauges.csv");
+  if (!gauges_started_ && gauge_rows_.empty() && row[0] > 0) {
+    std::ifstream old(path);
+    std::string line;
+    if (old && std::getline(old, line) && line == header) {
+      std::vector<std::vector<double>> earlier;
+      while (std::getline(old, line)) {
+        std::vector<double> r;
+        std::stringstream ss(line);
+        std::string cell;
+        while (std::getline(ss, cell, ',')) r.push_back(std::strtod(cell.c_str(), nullptr));
+        if (r.size() != row.size() || !(r[0] < row[0])) break;
+        earlier.push_back(std::move(r));
+      }
+      gauge_rows_ = std::move(earlier);
+    }
+  }
+  std::ofstream csv(path, gauges_started_ ? std::ios::app : std::ios::trunc);
+  if (!csv) throw engine::input_error("cannot write '" + path + "'");
+  auto put = [&](const std::vector<double>& r) {
+    for (std::size_t k = 0; k < r.size(); ++k) csv << r[k] << (k + 1 < r.size() ? "," : "\n");
+  };
+  if (!gauges_started_) {
+    csv << header << "\n";
+    for (const auto& r : gauge_rows_) put(r);
+  }
+  put(row);
+  csv.flush();
+  gauges_started_ = true;
 }
 
 void case_metrics::compare_gauges() {

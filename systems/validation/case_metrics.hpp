@@ -20,7 +20,8 @@
 ///  - with [[probe]]s: probe_<name>.csv (time, s, x, y, depth, surface, u, v at every output);
 ///  - with [[gauge]]s: gauges.csv (time, then <name>_depth, <name>_surface, <name>_u, <name>_v per gauge, and
 ///    <name>_<column> for each of [output] gauge_columns), the Shepard-interpolated values at each output
-///    (0 where the gauge is dry); with [splitting]: splits_total, with [merging]: merges_total, and with
+///    (0 where the gauge is dry), one flushed row per output (a restart into the same directory keeps the
+///    earlier rows); with [splitting]: splits_total, with [merging]: merges_total, and with
 ///    either particle_count.csv;
 ///  - gauges (measured series): per gauge <name>_nmae (mean |c − e| over the measured samples in the run's
 ///    time span, c linearly interpolated from the outputs, divided by the measured peak), <name>_peak_error
@@ -67,6 +68,7 @@ class case_metrics {
   void gauges(simulation& sim, double t, bool final);
   void probes(simulation& sim, double t);
   void compare_gauges();
+  void write_gauge_row(const std::vector<double>& row);
   std::string csv_path(const std::string& name) const;
 
   case_config case_;
@@ -76,6 +78,7 @@ class case_metrics {
   bool started_balance_ = false;
   double in0_ = 0, out0_ = 0;  // open-boundary tallies at the first observation
   bool probes_started_ = false;
+  bool gauges_started_ = false;
   std::map<std::string, double> values_;
   std::vector<std::vector<double>> series_;  // per-output rows of the series metrics
   std::vector<std::vector<double>> gauge_rows_;  // time, then depth/surface/u/v (+ gauge_columns) per gauge

@@ -51,3 +51,7 @@ add_test(NAME cli_invalid_state_mid_run COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_
 add_test(NAME app_custom_pipeline COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:custom_pipeline>
          -DCASE=${SWSPH_CASES}/box_obstacle/case.toml -DOUT=${CMAKE_CURRENT_BINARY_DIR}/out_custom_pipeline
          -P ${CMAKE_CURRENT_SOURCE_DIR}/check_custom_pipeline.cmake)
+# gauges.csv continues across a restart into the same directory (the rows before the restart are kept).
+add_test(NAME cli_gauges_across_restart COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:swsph>
+         -DCASE=${SWSPH_CASES}/box_obstacle/case.toml -DOUT=${CMAKE_CURRENT_BINARY_DIR}/out_gauge_restart
+         -P ${CMAKE_CURRENT_SOURCE_DIR}/check_gauge_restart.cmake)
