@@ -19,13 +19,13 @@
 ///         newton_max_iterations (worst particle), newton_fallbacks, newton_researches.
 /// Choices (scheme.md §9.2, §9.3, §21): a particle whose Newton update gives ρ ≤ 0 or a non-finite value
 /// (an isolated particle: α = 0) switches to the fixed point ρ = S with h ≥ h0 for the rest of the step;
-/// h is capped at h_cap·h0 inside the iteration (no h explosion), and while h(ρ) is above the cap the update is
-/// ρ = S (S no longer depends on ρ there, so that is the exact Newton step; the variable-h step, which assumes
-/// dh/dρ ≠ 0, diverges at the cap for Ω < ½ and once left a thin front particle of box_obstacle at 0.002 m
-/// with d = 1e-5 m, far below its own kernel term, which shot its neighbours off); when some h exceeds the
-/// skin of the lists (h > skin·h_search) the lists are rebuilt with the current h and the solve repeated, instead of the
-/// code's global grid rebuild. Image masses and positions depend on h but are held fixed in the Jacobian,
-/// as in the code.
+/// h is capped at h_cap·h0 inside the iteration (no h explosion), and while h(ρ) is above the cap the
+/// update is ρ = S (S no longer depends on ρ there, so that is the exact Newton step; the variable-h step,
+/// which assumes dh/dρ ≠ 0, diverges at the cap for Ω < ½ and once left a thin front particle of
+/// box_obstacle at 0.002 m with d = 1e-5 m, far below its own kernel term, which shot its neighbours off);
+/// when some h exceeds the skin of the lists (h > skin·h_search) the lists are rebuilt with the current h
+/// and the solve repeated, instead of the code's global grid rebuild. Image masses and positions depend on
+/// h but are held fixed in the Jacobian, as in the code.
 
 #include "engine/system.hpp"
 #include "systems/neighbour_search/neighbour_search.hpp"
