@@ -33,6 +33,15 @@ std::string time_tag(double t) {
   std::replace(s.begin(), s.end(), '.', 'p');
   return s;
 }
+
+/// The comma-separated numbers of one CSV line (a cell that is not a number reads as 0).
+std::vector<double> csv_numbers(const std::string& line) {
+  std::vector<double> r;
+  std::stringstream ss(line);
+  std::string cell;
+  while (std::getline(ss, cell, ',')) r.push_back(std::strtod(cell.c_str(), nullptr));
+  return r;
+}
 }  // namespace
 
 case_metrics::case_metrics(const case_config& c, std::string out_dir) : case_(c), out_dir_(std::move(out_dir)) {}
@@ -168,16 +177,13 @@ void case_metrics::write_gauge_row(const std::vector<double>& row) {
     for (const auto& col : case_.output.gauge_columns) header += "," + g.name + "_" + col;
   }
   const std::string path = csv_path("gauges.csv");
-  if (!gauges_started_ && gauge_rows_.empty() && row[0] > 0) {
+  if (!gauges_started_ && row[0] > 0) {
     std::ifstream old(path);
     std::string line;
     if (old && std::getline(old, line) && line == header) {
       std::vector<std::vector<double>> earlier;
       while (std::getline(old, line)) {
-        std::vector<double> r;
-        std::stringstream ss(line);
-        std::string cell;
-        while (std::getline(ss, cell, ',')) r.push_back(std::strtod(cell.c_str(), nullptr));
+        std::vector<double> r = csv_numbers(line);
         if (r.size() != row.size() || !(r[0] < row[0])) break;
         earlier.push_back(std::move(r));
       }
@@ -216,10 +222,7 @@ void case_metrics::compare_gauges() {
   while (std::getline(f, line)) {
     ++lineno;
     if (line.empty()) continue;
-    std::vector<double> r;
-    std::stringstream ss(line);
-    std::string c;
-    while (std::getline(ss, c, ',')) r.push_back(std::strtod(c.c_str(), nullptr));
+    std::vector<double> r = csv_numbers(line);
     if (r.size() != cols.size()) throw engine::input_error(path + ":" + std::to_string(lineno) + ": wrong column count");
     data.push_back(std::move(r));
   }
