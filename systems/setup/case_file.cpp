@@ -10,6 +10,7 @@
 #include <limits>
 #include <set>
 #include <sstream>
+#include <tuple>
 #include <toml++/toml.h>
 
 #include "engine/error.hpp"
@@ -93,6 +94,20 @@ class table_reader {
     return *s;
   }
   /// A two-number array [a, b] with a < b (or a <= b if `allow_equal`).
+  /// A rectangle from the required keys x = [min, max] and, in 2-D, y = [min, max] (y spans [-1, 1] in 1-D):
+  /// (x_min, x_max, y_min, y_max).
+  std::tuple<double, double, double, double> rectangle(bool two_d) {
+    auto x = range("x");
+    if (!x) fail("x", "an array [min, max] (the key is missing)");
+    std::pair<double, double> y{-1, 1};
+    if (two_d) {
+      auto yr = range("y");
+      if (!yr) fail("y", "an array [min, max] (the key is missing)");
+      y = *yr;
+    }
+    return {x->first, x->second, y.first, y.second};
+  }
+
   std::optional<std::pair<double, double>> range(const std::string& k, bool allow_equal = false) {
     used_.insert(k);
     auto node = table_.get(k);
@@ -388,17 +403,7 @@ std::vector<splitting_config::zone> read_zones(table_reader& t, const toml::tabl
   for (std::size_t z = 0; z < arr->size(); ++z) {
     table_reader zt(path, table + ".zone[" + std::to_string(z) + "]", *(*arr)[z].as_table());
     splitting_config::zone zone{};
-    auto x = zt.range("x");
-    if (!x) zt.fail("x", "an array [min, max] (the key is missing)");
-    std::tie(zone.x_min, zone.x_max) = *x;
-    if (two_d) {
-      auto y = zt.range("y");
-      if (!y) zt.fail("y", "an array [min, max] (the key is missing)");
-      std::tie(zone.y_min, zone.y_max) = *y;
-    } else {
-      zone.y_min = -1;
-      zone.y_max = 1;
-    }
+    std::tie(zone.x_min, zone.x_max, zone.y_min, zone.y_max) = zt.rectangle(two_d);
     zone.area_ratio = zt.positive("area_ratio", ratio);
     zt.finish();
     zones.push_back(zone);
@@ -798,17 +803,7 @@ case_config load_case_text(const std::string& source, const std::string& path,
       for (std::size_t k = 0; k < arr->size(); ++k) {
         table_reader bt(path, "bed.block[" + std::to_string(k) + "]", *(*arr)[k].as_table());
         bed_config::block blk{};
-        auto x = bt.range("x");
-        if (!x) bt.fail("x", "an array [min, max] (the key is missing)");
-        std::tie(blk.x_min, blk.x_max) = *x;
-        if (two_d) {
-          auto y = bt.range("y");
-          if (!y) bt.fail("y", "an array [min, max] (the key is missing)");
-          std::tie(blk.y_min, blk.y_max) = *y;
-        } else {
-          blk.y_min = -1;
-          blk.y_max = 1;
-        }
+        std::tie(blk.x_min, blk.x_max, blk.y_min, blk.y_max) = bt.rectangle(two_d);
         blk.height = bt.positive("height");
         bt.finish();
         b.blocks.push_back(blk);
