@@ -1,11 +1,13 @@
 #!/usr/bin/python3
 """Plots what a run of `swsph run` wrote into its output directory, as PNGs in that directory.
 
-usage: tools/plot_case.py OUT_DIR [--measured FILE] [--particles N]
+usage: tools/plot_case.py OUT_DIR [--measured FILE] [--pair g=col ...] [--label L] [--also DIR=L ...]
+                          [--particles N]
   profile_t*.csv   -> profile_t*.png     (1-D depth and speed against the analytical solution)
   gauges.csv       -> gauges.png         (gauge depths; with --measured, against the measured series,
-                                          pairing gauge <name> with the file's column given in the case
-                                          or <name>_m)
+                                          pairing gauge <name> with the column given by --pair or
+                                          <name>_m; --also overlays the gauges.csv of other runs, e.g.
+                                          other spacings, each labelled; --label names OUT_DIR's run)
   particles_*.csv  -> particles_*.png    (depth map of the particles; --particles N picks one, default last)
   particle_count.csv -> particle_count.png
   steady_profile.csv -> steady_profile.png (open-boundary channels: depth and discharge against the steady state)
@@ -64,11 +66,12 @@ def steady_profile(out):
     plt.close(fig)
 
 
-def gauges(out, measured, pairs):
+def gauges(out, measured, pairs, label, also):
     f = os.path.join(out, "gauges.csv")
     if not os.path.exists(f):
         return
     a = read(f)
+    others = [(read(os.path.join(d, "gauges.csv")), lab) for d, lab in also]
     names = [n[: -len("_depth")] for n in a.dtype.names if n.endswith("_depth")]
     m = read(measured) if measured else None
     fig, axes = plt.subplots(len(names), 1, figsize=(7, 2.0 * len(names)), sharex=True)
@@ -78,7 +81,10 @@ def gauges(out, measured, pairs):
             col = pairs.get(n, n + "_m")
             if col in m.dtype.names:
                 ax.plot(m["time_s"], m[col], "k-", lw=0.6, label=f"measured ({col})")
-        ax.plot(a["time"], a[n + "_depth"], "-", lw=1.2, label="SPH")
+        for b, lab in others:
+            if n + "_depth" in b.dtype.names:
+                ax.plot(b["time"], b[n + "_depth"], "-", lw=0.9, label=lab)
+        ax.plot(a["time"], a[n + "_depth"], "-", lw=1.2, label=label)
         ax.set_ylabel(f"{n} [m]")
         ax.legend(fontsize=7, loc="upper right")
     axes[-1].set_xlabel("t [s]")
@@ -128,7 +134,7 @@ def main(argv):
         print(__doc__)
         return 2
     out = argv[0]
-    measured, pick, pairs = None, None, {}
+    measured, pick, pairs, label, also = None, None, {}, "SPH", []
     args = iter(argv[1:])
     for a in args:
         if a == "--measured":
@@ -138,8 +144,13 @@ def main(argv):
         elif a == "--pair":  # --pair h1=h3_m
             k, _, v = next(args).partition("=")
             pairs[k] = v
+        elif a == "--label":
+            label = next(args)
+        elif a == "--also":  # --also out/box005=0.005 m
+            d, _, lab = next(args).partition("=")
+            also.append((d, lab or d))
     profiles(out)
-    gauges(out, measured, pairs)
+    gauges(out, measured, pairs, label, also)
     particles(out, pick)
     series(out, "particle_count.csv", ["particles"], "fluid particles")
     steady_profile(out)
