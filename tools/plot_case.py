@@ -29,41 +29,34 @@ def read(path):
     return np.genfromtxt(path, delimiter=",", names=True)
 
 
+def depth_and_second(f, a, exact_label, second, second_exact, second_label, title):
+    """Depth (with its reference) over a second quantity along x, saved beside f as a PNG."""
+    fig, ax = plt.subplots(2, 1, figsize=(7, 5), sharex=True)
+    ax[0].plot(a["x"], a["exact_depth"], "k-", lw=1, label=exact_label)
+    ax[0].plot(a["x"], a["depth"], "o", ms=2.5, label="SPH")
+    ax[0].set_ylabel("depth [m]")
+    ax[0].legend()
+    if second_exact:
+        ax[1].plot(a["x"], a[second_exact], "k-", lw=1)
+    ax[1].plot(a["x"], a[second], "o", ms=2.5)
+    ax[1].set_ylabel(second_label)
+    ax[1].set_xlabel("x [m]")
+    fig.suptitle(title)
+    fig.tight_layout()
+    fig.savefig(f[:-4] + ".png", dpi=110)
+    plt.close(fig)
+
+
 def profiles(out):
     for f in sorted(glob.glob(os.path.join(out, "profile_t*.csv"))):
-        a = read(f)
-        fig, ax = plt.subplots(2, 1, figsize=(7, 5), sharex=True)
-        ax[0].plot(a["x"], a["exact_depth"], "k-", lw=1, label="exact")
-        ax[0].plot(a["x"], a["depth"], "o", ms=2.5, label="SPH")
-        ax[0].set_ylabel("depth [m]")
-        ax[0].legend()
-        ax[1].plot(a["x"], a["exact_speed"], "k-", lw=1)
-        ax[1].plot(a["x"], a["speed"], "o", ms=2.5)
-        ax[1].set_ylabel("speed [m/s]")
-        ax[1].set_xlabel("x [m]")
-        fig.suptitle(os.path.basename(f)[:-4])
-        fig.tight_layout()
-        fig.savefig(f[:-4] + ".png", dpi=110)
-        plt.close(fig)
+        depth_and_second(f, read(f), "exact", "speed", "exact_speed", "speed [m/s]", os.path.basename(f)[:-4])
 
 
 def steady_profile(out):
     f = os.path.join(out, "steady_profile.csv")
-    if not os.path.exists(f):
-        return
-    a = read(f)
-    fig, ax = plt.subplots(2, 1, figsize=(7, 5), sharex=True)
-    ax[0].plot(a["x"], a["exact_depth"], "k-", lw=1, label="steady state")
-    ax[0].plot(a["x"], a["depth"], "o", ms=2.5, label="SPH")
-    ax[0].set_ylabel("depth [m]")
-    ax[0].legend()
-    ax[1].plot(a["x"], a["discharge"], "o", ms=2.5)
-    ax[1].set_ylabel("u d [m²/s]")
-    ax[1].set_xlabel("x [m]")
-    fig.suptitle("centre line at the final output")
-    fig.tight_layout()
-    fig.savefig(f[:-4] + ".png", dpi=110)
-    plt.close(fig)
+    if os.path.exists(f):
+        depth_and_second(f, read(f), "steady state", "discharge", None, "u d [m²/s]",
+                         "centre line at the final output")
 
 
 def gauges(out, measured, pairs, label, also):
