@@ -93,7 +93,6 @@ class table_reader {
     if (!s) fail(k, "a string, got " + type_name(*node));
     return *s;
   }
-  /// A two-number array [a, b] with a < b (or a <= b if `allow_equal`).
   /// A rectangle from the required keys x = [min, max] and, in 2-D, y = [min, max] (y spans [-1, 1] in 1-D):
   /// (x_min, x_max, y_min, y_max).
   std::tuple<double, double, double, double> rectangle(bool two_d) {
@@ -108,6 +107,7 @@ class table_reader {
     return {x->first, x->second, y.first, y.second};
   }
 
+  /// A two-number array [a, b] with a < b (or a <= b if `allow_equal`).
   std::optional<std::pair<double, double>> range(const std::string& k, bool allow_equal = false) {
     used_.insert(k);
     auto node = table_.get(k);
