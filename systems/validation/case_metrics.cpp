@@ -171,12 +171,15 @@ void case_metrics::gauges(simulation& sim, double t, bool final) {
 // gauges.csv has the same header first takes over that file's rows before its own time, so the series and
 // the gauge metrics continue across the restart.
 void case_metrics::write_gauge_row(const std::vector<double>& row) {
-  std::string header = "time";
-  for (const auto& g : case_.gauges) {
-    header += "," + g.name + "_depth," + g.name + "_surface," + g.name + "_u," + g.name + "_v";
-    for (const auto& col : case_.output.gauge_columns) header += "," + g.name + "_" + col;
-  }
   const std::string path = csv_path("gauges.csv");
+  std::string header;  // needed only for the first row of a run
+  if (!gauges_started_) {
+    header = "time";
+    for (const auto& g : case_.gauges) {
+      header += "," + g.name + "_depth," + g.name + "_surface," + g.name + "_u," + g.name + "_v";
+      for (const auto& col : case_.output.gauge_columns) header += "," + g.name + "_" + col;
+    }
+  }
   if (!gauges_started_ && row[0] > 0) {
     std::ifstream old(path);
     std::string line;
