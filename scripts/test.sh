@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
-# Builds if needed and runs the default test suite (validations are behind `ctest -L validation`, the ones that
-# take hours also behind `ctest -L long`; `-L validation -LE long` runs the 5-minute set).
+# Builds if needed and runs the default test suite (validations are behind `ctest -L validation`, the finest
+# spacings, minutes to hours each, also behind `ctest -L long`; `-L validation -LE long` runs the 5-minute set).
 # Extra arguments go to ctest, e.g. scripts/test.sh -L validation -LE long.
 set -euo pipefail
 cd "$(dirname "$0")/.."

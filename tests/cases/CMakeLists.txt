@@ -1,6 +1,7 @@
 # Case regressions and validations: each runs `swsph run` on a bundled case and checks metrics.json.
 # Short ones run in the default suite; long ones carry the label `validation` (ctest -L validation), and the
-# ones that take hours also the label `long` (ctest -L validation -LE long skips them, ctest -L long runs them).
+# finest spacings (minutes to hours each) also the label `long` (ctest -L validation -LE long skips them,
+# ctest -L long runs them).
 set(CASES ${PROJECT_SOURCE_DIR}/cases)
 
 # swsph_case_test(NAME CASE [LABEL validation [long]] [TIMEOUT s] [ARGS --set a=b ...] CHECKS "m<v" ...)
@@ -67,7 +68,7 @@ swsph_case_test(box_obstacle_short box_obstacle/case.toml ARGS --set time.end=0.
 swsph_case_test(box_obstacle box_obstacle/case.toml LABEL validation CHECKS
   "h4_nmae<0.10" "h2_nmae<0.15" "h1_nmae<0.15" "h3_nmae<0.15" "h2_arrival_error_s<0.1" "h2_arrival_error_s>-0.1"
   "wall_crossings<0.5" "mass_relative_drift<1e-12")
-# The finer spacings (hours on 2 cores; see the case README for the measured errors and wall times).
+# The finer spacings (7 min and 2 h alone on 2 cores; the case README has the measured errors and wall times).
 swsph_case_test(box_obstacle_dx0.005 box_obstacle/case_dx0.005.toml LABEL validation long TIMEOUT 7200 CHECKS
   "particles_initial>49445" "particles_initial<49447" "h4_nmae<0.10" "h2_nmae<0.15" "h1_nmae<0.15" "h3_nmae<0.15"
   "wall_crossings<0.5" "mass_relative_drift<1e-12")
