@@ -6,6 +6,7 @@
 #include <istream>
 #include <ostream>
 #include <string>
+#include <vector>
 
 #include "engine/error.hpp"
 
@@ -38,6 +39,28 @@ inline std::string take_binary_string(std::istream& is, const std::string& what)
   std::string s(n, '\0');
   is.read(s.data(), static_cast<std::streamsize>(n));
   return s;
+}
+
+/// Bytes left in `is` from its read position (seekable streams: files, string streams).
+inline std::uint64_t remaining_binary(std::istream& is) {
+  const auto here = is.tellg();
+  if (here < 0) return 0;
+  is.seekg(0, std::ios::end);
+  const auto end = is.tellg();
+  is.seekg(here);
+  return end > here ? static_cast<std::uint64_t>(end - here) : 0;
+}
+
+/// Reads a u64 count and that many raw values; throws lookup_error naming `what` when the count exceeds
+/// what is left in the stream (a corrupt count must never become a huge allocation).
+template <class T>
+std::vector<T> take_binary_vector(std::istream& is, const std::string& what) {
+  const auto n = take_binary<std::uint64_t>(is);
+  if (!is || n > remaining_binary(is) / sizeof(T))
+    throw lookup_error(what + ": corrupt length " + std::to_string(n));
+  std::vector<T> v(n);
+  is.read(reinterpret_cast<char*>(v.data()), static_cast<std::streamsize>(n * sizeof(T)));
+  return v;
 }
 
 }  // namespace swsph::engine

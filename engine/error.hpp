@@ -17,6 +17,11 @@ struct simulation_error : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+/// The run was asked to stop (SIGINT, SIGTERM) before it could start stepping; nothing is written.
+struct interrupted_error : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
 /// A pipeline that cannot be scheduled: cycle, duplicate name, unknown `after` target.
 struct pipeline_error : std::logic_error {
   using std::logic_error::logic_error;

@@ -3,8 +3,6 @@
 
 #include "engine/particle_store.hpp"
 
-#include "engine/binary_io.hpp"
-
 #include <limits>
 
 namespace swsph::engine {
@@ -42,6 +40,12 @@ void particle_store::merge_rows(std::size_t a, std::size_t b, double wa, double 
 std::size_t particle_store::bytes() const {
   std::size_t b = row_of_id_.capacity() * sizeof(std::uint32_t);
   for (const auto& c : columns_) b += c->bytes();
+  return b;
+}
+
+std::size_t particle_store::row_bytes() const {
+  std::size_t b = sizeof(std::uint32_t);
+  for (const auto& c : columns_) b += c->element_size();
   return b;
 }
 
@@ -115,58 +119,60 @@ std::size_t particle_store::index_of(particle_id_t id) const {
   return row_of_id_[id];
 }
 
-namespace {
-template <class T>
-void put(std::ostream& os, const T& v) {
-  put_binary(os, v);
-}
-template <class T>
-T get_value(std::istream& is) {
-  return take_binary<T>(is);
-}
-void put_string(std::ostream& os, const std::string& s) { put_binary_string(os, s); }
-std::string get_string(std::istream& is) { return take_binary_string(is, "checkpoint"); }
-}  // namespace
-
-void particle_store::save(std::ostream& os) const {
-  put_string(os, name_);
-  put<std::uint64_t>(os, size_);
-  put<std::uint64_t>(os, epoch_);
-  put<std::uint64_t>(os, next_id_);
-  put<std::uint64_t>(os, columns_.size());
-  for (const auto& c : columns_) {
-    put_string(os, c->name());
-    put<std::uint64_t>(os, c->element_size());
-    c->write(os);
-  }
+void particle_store::save(checkpoint_writer& w) const {
+  section_builder dir;
+  dir.put<std::uint64_t>(size_).put<std::uint64_t>(epoch_).put<std::uint64_t>(next_id_);
+  dir.put<std::uint64_t>(columns_.size());
+  for (const auto& c : columns_) dir.put_string(c->name()).put<std::uint64_t>(c->element_size());
+  w.section("set/" + name_, dir);
+  for (const auto& c : columns_) w.section("set/" + name_ + "/" + c->name(), {c->raw()});
 }
 
-void particle_store::load(std::istream& is) {
-  const auto name = get_string(is);
-  if (name != name_) throw lookup_error("checkpoint: expected set '" + name_ + "', found '" + name + "'");
-  const auto n = get_value<std::uint64_t>(is);
-  const auto epoch = get_value<std::uint64_t>(is);
-  const auto next = get_value<std::uint64_t>(is);
-  const auto ncols = get_value<std::uint64_t>(is);
-  if (!is) throw lookup_error("checkpoint: truncated header of set '" + name_ + "'");
+void particle_store::load(checkpoint_reader& r) {
+  auto dir = r.next("set/" + name_);
+  const auto n = dir.take<std::uint64_t>();
+  const auto epoch = dir.take<std::uint64_t>();
+  const auto next = dir.take<std::uint64_t>();
+  // Rows and ids index 32-bit row maps (row_of_id_), so both stay below 2^32.
+  if (n >= no_row || next >= no_row || n > next)
+    dir.fail(std::to_string(n) + " particles with next id " + std::to_string(next) + " (at most 2^32 - 1, and rows <= next id)");
+  const auto ncols = dir.take_count(2 * sizeof(std::uint64_t));
+  std::vector<std::pair<column_base*, std::uint64_t>> cols;
   for (std::uint64_t k = 0; k < ncols; ++k) {
-    const auto cname = get_string(is);
-    const auto esize = get_value<std::uint64_t>(is);
+    const auto cname = dir.take_string(255);
+    const auto esize = dir.take<std::uint64_t>();
     auto* c = find(cname);
-    if (!c)
-      throw lookup_error("checkpoint: set '" + name_ + "' has no column '" + cname +
-                         "' (a plug-in or build that wrote it is missing)");
+    if (!c) dir.fail("set '" + name_ + "' has no column '" + cname + "' here (a plug-in or build that wrote it is missing)");
     if (c->element_size() != esize)
-      throw lookup_error("checkpoint: column '" + name_ + "/" + cname + "' has another element size (a float/double build mismatch?)");
-    c->read(is, n);
-    if (!is) throw lookup_error("checkpoint: truncated column '" + name_ + "/" + cname + "'");
+      dir.fail("column '" + cname + "' has elements of " + std::to_string(esize) + " bytes, this build's have " +
+               std::to_string(c->element_size()));
+    for (const auto& [other, s] : cols)
+      if (other == c) dir.fail("column '" + cname + "' is listed twice");
+    cols.emplace_back(c, esize);
   }
-  for (auto& c : columns_)
-    if (c->size() != n) throw lookup_error("checkpoint: column '" + name_ + "/" + c->name() + "' missing from the file");
+  dir.expect_end();
+  for (const auto& c : columns_) {
+    bool listed = false;
+    for (const auto& [col, s] : cols) listed = listed || col == c.get();
+    if (!listed) dir.fail("column '" + c->name() + "' of set '" + name_ + "' is missing from the file");
+  }
+  for (const auto& [c, esize] : cols) {
+    auto s = r.next("set/" + name_ + "/" + c->name());
+    if (s.remaining() != n * esize)
+      s.fail("holds " + std::to_string(s.remaining()) + " bytes; " + std::to_string(n) + " particles of " +
+             std::to_string(esize) + " bytes need " + std::to_string(n * esize));
+    c->assign_raw(s.payload(), n);
+  }
   size_ = n;
   next_id_ = next;
-  row_of_id_.assign(next_id_, std::numeric_limits<std::uint32_t>::max());
-  rebuild_reverse_map();
+  row_of_id_.assign(next_id_, no_row);
+  auto id = get<particle_id>();
+  for (std::size_t i = 0; i < size_; ++i) {
+    if (id[i] >= next_id_ || row_of_id_[id[i]] != no_row)
+      r.fail("is corrupt: set '" + name_ + "' row " + std::to_string(i) + " has id " + std::to_string(id[i]) +
+             (id[i] >= next_id_ ? " (not below the next id " + std::to_string(next_id_) + ")" : " (a duplicate)"));
+    row_of_id_[id[i]] = static_cast<std::uint32_t>(i);
+  }
   epoch_ = epoch;
 }
 

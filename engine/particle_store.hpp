@@ -5,9 +5,8 @@
 /// (component tags) and runtime-named (plug-ins) alike, so no column can fall out of step with the ids.
 
 #include <cstdint>
-#include <istream>
+#include <cstring>
 #include <memory>
-#include <ostream>
 #include <span>
 #include <string>
 #include <string_view>
@@ -15,6 +14,7 @@
 #include <typeindex>
 #include <vector>
 
+#include "engine/checkpoint_io.hpp"
 #include "engine/component.hpp"
 #include "engine/error.hpp"
 
@@ -55,10 +55,10 @@ class column_base {
   virtual std::size_t bytes() const = 0;
   /// Size of one element in bytes (checkpoint format check).
   virtual std::size_t element_size() const = 0;
-  /// Writes the raw values (checkpoints; the element types are trivially copyable).
-  virtual void write(std::ostream& os) const = 0;
-  /// Replaces the values by `n` raw values read from `is`.
-  virtual void read(std::istream& is, std::size_t n) = 0;
+  /// The raw values (checkpoints; the element types are trivially copyable).
+  virtual std::string_view raw() const = 0;
+  /// Replaces the values by the `n` raw values in `bytes` (n * element_size() bytes, checked by the caller).
+  virtual void assign_raw(std::string_view bytes, std::size_t n) = 0;
 };
 
 /// Typed column (permuted in place).
@@ -113,12 +113,12 @@ class column final : public column_base {
       (void)a, (void)b, (void)wa, (void)wb;
     }
   }
-  void write(std::ostream& os) const override {
-    os.write(reinterpret_cast<const char*>(values_.data()), static_cast<std::streamsize>(values_.size() * sizeof(T)));
+  std::string_view raw() const override {
+    return {reinterpret_cast<const char*>(values_.data()), values_.size() * sizeof(T)};
   }
-  void read(std::istream& is, std::size_t n) override {
+  void assign_raw(std::string_view bytes, std::size_t n) override {
     values_.resize(n);
-    is.read(reinterpret_cast<char*>(values_.data()), static_cast<std::streamsize>(n * sizeof(T)));
+    if (n) std::memcpy(static_cast<void*>(values_.data()), bytes.data(), n * sizeof(T));
   }
   /// The values.
   std::vector<T>& values() { return values_; }
@@ -229,12 +229,18 @@ class particle_store {
   /// One past the largest id ever issued.
   particle_id_t next_id() const { return next_id_; }
 
-  /// Writes the whole set (size, ids, epoch, every column by name) for a checkpoint.
-  void save(std::ostream& os) const;
+  /// Bytes one particle takes: one element of every registered column plus its id-map entry (memory
+  /// estimates before a set is filled).
+  std::size_t row_bytes() const;
+
+  /// Writes the whole set for a checkpoint: section `set/NAME` (size, epoch, next id, the column directory of
+  /// names and element sizes), then one section `set/NAME/COLUMN` of raw values per column.
+  void save(checkpoint_writer& w) const;
   /// Restores a set written by save() into this store, whose columns must already be registered with the
-  /// same names and element sizes (throws lookup_error naming the set and column otherwise). The epoch is
-  /// restored too, so systems that cache by epoch see the same history.
-  void load(std::istream& is);
+  /// same names and element sizes. Every size is checked, and the ids must be distinct and below the next id;
+  /// anything else is an input_error naming the checkpoint, the set and the column. The epoch is restored
+  /// too, so systems that cache by epoch see the same history.
+  void load(checkpoint_reader& r);
 
  private:
   column_base* find(std::string_view name);

@@ -25,6 +25,8 @@ add_library(swsph_systems STATIC
   setup/case_file.cpp
   setup/initial_particles.cpp
   solver/simulation.cpp
+  solver/checkpoint.cpp
+  solver/memory_estimate.cpp
   solver/solver_settings.cpp
   sources/bed_sources.cpp
   splitting/particle_splitting.cpp

@@ -17,6 +17,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <new>
 #include <thread>
 
 #include "apps/swsph/case_benchmark.hpp"
@@ -31,6 +32,7 @@
 #include "engine/scheduler.hpp"
 #include "systems/plugins/plugin_list.hpp"
 #include "systems/setup/initial_particles.hpp"
+#include "systems/solver/memory_estimate.hpp"
 #include "systems/solver/simulation.hpp"
 #include "systems/validation/case_metrics.hpp"
 #include "systems/output/field_output.hpp"
@@ -96,8 +98,10 @@ void write_particles_csv(systems::simulation& sim, const std::string& path) {
         << "," << h[i] << "," << m[i] << "\n";
 }
 
+/// The signal (SIGINT or SIGTERM) that asked the run to stop, 0 while none has.
 volatile std::sig_atomic_t g_interrupt = 0;
-extern "C" void on_sigint(int) { g_interrupt = 1; }
+extern "C" void on_stop_signal(int sig) { g_interrupt = sig; }
+const char* signal_name(int sig) { return sig == SIGTERM ? "SIGTERM" : "SIGINT"; }
 
 /// Options of `swsph run`.
 struct run_options {
@@ -105,6 +109,7 @@ struct run_options {
   std::vector<std::string> sets;
   bool quiet = false, particles_csv = false;
   double checkpoint_every = 0;
+  std::string max_memory;  // empty: the physical memory
 };
 
 int cmd_run(run_options ro, const common_options& o) {
@@ -117,6 +122,10 @@ int cmd_run(run_options ro, const common_options& o) {
                                       : systems::simulation::checkpoint_case(ro.restart);
   if (!ro.restart.empty() && !ro.sets.empty())
     throw engine::input_error("--set cannot change a restarted run (the checkpoint carries the case)");
+  if (ro.max_memory.empty())
+    systems::check_memory(cfg, systems::physical_memory_bytes(), "physical memory");
+  else
+    systems::check_memory(cfg, systems::parse_memory_size(ro.max_memory, "--max-memory"), "--max-memory");
   auto& out_dir = ro.out_dir;
   if (out_dir.empty())
     out_dir = ro.restart.empty() ? "out/" + cfg.name
@@ -135,18 +144,30 @@ int cmd_run(run_options ro, const common_options& o) {
   systems::register_solver_systems(reg);
   plugins::register_builtin_plugins(reg);
   systems::simulation sim(cfg, backend, threads, reg);
+  // SIGINT (Ctrl-C) and SIGTERM (a batch scheduler's time limit) stop the run cleanly from here on: during
+  // set-up with a message, during stepping with a checkpoint and the outputs so far; exit 128 + signal.
+  sim.set_interrupt(&g_interrupt);
+  std::signal(SIGINT, on_stop_signal);
+  std::signal(SIGTERM, on_stop_signal);
   double mass0 = 0;
-  if (ro.restart.empty()) {
-    sim.initialise();
-    mass0 = sim.total_mass();
-  } else {
-    mass0 = sim.restore(ro.restart);
-    spdlog::info("restarted from {} at t = {} s (step {})", ro.restart, sim.world().clock().time,
-                 sim.world().clock().step);
+  spdlog::info("setting up '{}' from {}", cfg.name, ro.restart.empty() ? cfg.path : ro.restart);
+  try {
+    if (ro.restart.empty()) {
+      sim.initialise();
+      mass0 = sim.total_mass();
+    } else {
+      mass0 = sim.restore(ro.restart);
+      spdlog::info("restarted from {} at t = {} s (step {})", ro.restart, sim.world().clock().time,
+                   sim.world().clock().step);
+    }
+  } catch (const engine::interrupted_error& e) {
+    spdlog::warn("{} by {}: no step was run, nothing to checkpoint", e.what(), signal_name(g_interrupt));
+    std::ofstream js(out_dir + "/run_summary.json");
+    js << "{\"case\":\"" << cfg.name << "\",\"steps\":0,\"completed\":false,\"stopped_in\":\"set-up\",\"signal\":\""
+       << signal_name(g_interrupt) << "\"}\n";
+    return 128 + g_interrupt;
   }
   sim.profiler().enable_trace(!ro.trace.empty());
-  sim.set_interrupt(&g_interrupt);
-  std::signal(SIGINT, on_sigint);
   spdlog::info("case '{}' ({}), {}-D, {} fluid particles, kernel {}, stabiliser {}{}, backend {} x {}", cfg.name,
                cfg.path, cfg.dimension, sim.fluid_count(), cfg.kernel, cfg.stabiliser, cfg.muscl ? " + MUSCL" : "",
                sim.scheduler().name(), sim.scheduler().threads());
@@ -226,13 +247,13 @@ int cmd_run(run_options ro, const common_options& o) {
       sim.advance_to(stops[k]);
       particle_steps += (sim.world().clock().step - steps_before) * n;
       if (sim.interrupted()) {
-        spdlog::warn("interrupted at t = {} s (step {}): writing a checkpoint and the outputs so far",
-                     sim.world().clock().time, sim.world().clock().step);
+        spdlog::warn("interrupted by {} at t = {} s (step {}): writing a checkpoint and the outputs so far",
+                     signal_name(g_interrupt), sim.world().clock().time, sim.world().clock().step);
         char name[64];
         std::snprintf(name, sizeof name, "checkpoint_step%06llu.bin",
                       static_cast<unsigned long long>(sim.world().clock().step));
         checkpoint(name);
-        exit_code = 130;
+        exit_code = 128 + g_interrupt;
         break;
       }
       const bool last = k + 1 == stops.size();
@@ -348,6 +369,8 @@ int main(int argc, char** argv) {
   run->add_flag("--particles-csv", ro.particles_csv, "write the fluid particles as particles_NNNN.csv at each output");
   run->add_option("--checkpoint-every", ro.checkpoint_every, "write DIR/checkpoint_t<T>.bin every T s of simulated time");
   run->add_option("--restart", ro.restart, "continue the run saved in this checkpoint");
+  run->add_option("--max-memory", ro.max_memory,
+                  "refuse a case whose estimated memory exceeds this size (8G, 512M; default: physical memory)");
   run->add_option("--threads", o.threads, "worker threads (default: all hardware threads)");
   run->add_option("--backend", o.backend, "serial, openmp or tbb")->capture_default_str();
   run->add_option("--set", ro.sets, "override a case key: table.key=value (repeatable)");
@@ -422,6 +445,10 @@ int main(int argc, char** argv) {
     }
   } catch (const engine::input_error& e) {
     spdlog::error("{}", e.what());
+    return 2;
+  } catch (const std::bad_alloc&) {
+    spdlog::error("out of memory: the case needs more than this machine can give (the estimate checked before "
+                  "set-up does not count particles added by splitting or plug-in columns); coarsen the spacing");
     return 2;
   } catch (const std::exception& e) {
     spdlog::error("internal error: {}", e.what());

@@ -48,6 +48,8 @@ void cell_sort::run(engine::step_context& ctx) {
     }
     ++st.steps_since;
     if (!due && policy_.every_steps > 0 && st.steps_since >= policy_.every_steps) due = true;
+    // A baseline of another length than the set only comes from a foreign checkpoint: sort afresh.
+    if (!due && (st.x0.size() != n || st.y0.size() != n)) due = true;
     if (!due && policy_.displacement_fraction > 0) {
       const real lim = static_cast<real>(policy_.displacement_fraction) * st.cell;
       const real d2 = engine::parallel_reduce(
@@ -93,12 +95,7 @@ void put_vec(std::ostream& os, const std::vector<real>& v) {
   put<std::uint64_t>(os, v.size());
   os.write(reinterpret_cast<const char*>(v.data()), static_cast<std::streamsize>(v.size() * sizeof(real)));
 }
-void take_vec(std::istream& is, std::vector<real>& v) {
-  std::uint64_t n = 0;
-  take(is, n);
-  v.resize(n);
-  is.read(reinterpret_cast<char*>(v.data()), static_cast<std::streamsize>(n * sizeof(real)));
-}
+void take_vec(std::istream& is, std::vector<real>& v) { v = engine::take_binary_vector<real>(is, "cell_sort state"); }
 }  // namespace
 
 void cell_sort::save_state(std::ostream& os) const {

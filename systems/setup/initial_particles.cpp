@@ -3,7 +3,10 @@
 
 #include "systems/setup/initial_particles.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <compare>
+#include <cstdint>
 #include <fstream>
 #include <numbers>
 #include <sstream>
@@ -47,8 +50,7 @@ struct lattice {
 };
 }  // namespace
 
-void generate_fluid(const case_config& c, engine::particle_store& fluid,
-                    std::vector<std::pair<bool, double>>* surface_or_depth) {
+void add_fluid_columns(engine::particle_store& fluid) {
   fluid.add<position_x>();
   fluid.add<position_y>();
   fluid.add<velocity_x>();
@@ -58,6 +60,11 @@ void generate_fluid(const case_config& c, engine::particle_store& fluid,
   fluid.add<smoothing_length>();
   fluid.add<reference_smoothing_length>();
   fluid.add<area>();
+}
+
+void generate_fluid(const case_config& c, engine::particle_store& fluid,
+                    std::vector<std::pair<bool, double>>* surface_or_depth) {
+  add_fluid_columns(fluid);
   for (const auto& b : c.fluid) {
     const bool two_d = c.dimension == 2;
     const lattice lat(b.x_min, b.x_max, b.y_min, b.y_max, b.spacing, two_d);
@@ -116,7 +123,6 @@ double bed_profile(const bed_config& b, double x, double y) {
   throw engine::input_error("bed profile '" + b.profile + "' has no formula");
 }
 
-namespace {
 void add_bed_columns(engine::particle_store& bed) {
   bed.add<position_x>();
   bed.add<position_y>();
@@ -125,7 +131,6 @@ void add_bed_columns(engine::particle_store& bed) {
   bed.add<smoothing_length>();
   bed.add<area>();
 }
-}  // namespace
 
 void generate_bed(const case_config& c, engine::particle_store& bed) {
   const auto& b = *c.bed;
@@ -215,12 +220,48 @@ void generate_open_boundaries(const case_config& c, engine::particle_store& buff
   }
 }
 
-void generate_walls(const case_config& c, engine::particle_store& virt) {
+std::vector<std::size_t> first_later_within(std::span<const double> x, std::span<const double> y, double r) {
+  const std::size_t n = x.size();
+  std::vector<std::size_t> out(n, no_partner);
+  if (n == 0 || !(r > 0)) return out;
+  // Points sorted by (cell x, cell y, index) on cells a little wider than r, so a pair closer than r lies in
+  // adjacent cells despite the rounding of x / cell. The engine's cell_grid caps its cell count near the point
+  // count over the bounding box, which for points along lines (walls) makes cells hold ~sqrt(N) points; a
+  // sort keeps every cell at the requested size.
+  const double inv = 1 / (r * (1 + 1e-6));
+  struct entry {
+    std::int64_t cx, cy;
+    std::size_t i;
+    auto operator<=>(const entry&) const = default;
+  };
+  std::vector<entry> e(n);
+  for (std::size_t i = 0; i < n; ++i)
+    e[i] = {static_cast<std::int64_t>(std::floor(x[i] * inv)), static_cast<std::int64_t>(std::floor(y[i] * inv)), i};
+  std::sort(e.begin(), e.end());
+  for (std::size_t a = 0; a < n; ++a) {
+    const auto cx = static_cast<std::int64_t>(std::floor(x[a] * inv)), cy = static_cast<std::int64_t>(std::floor(y[a] * inv));
+    std::size_t best = no_partner;
+    for (std::int64_t gx = cx - 1; gx <= cx + 1; ++gx) {
+      // Cells (gx, cy-1), (gx, cy), (gx, cy+1) are one contiguous run of the sorted entries.
+      auto it = std::lower_bound(e.begin(), e.end(), entry{gx, cy - 1, 0});
+      for (; it != e.end() && it->cx == gx && it->cy <= cy + 1; ++it)
+        if (it->i > a && it->i < best && std::hypot(x[a] - x[it->i], y[a] - y[it->i]) < r) best = it->i;
+    }
+    out[a] = best;
+  }
+  return out;
+}
+
+void add_wall_columns(engine::particle_store& virt) {
   virt.add<position_x>();
   virt.add<position_y>();
   virt.add<normal_x>();
   virt.add<normal_y>();
   virt.add<wall_spacing>();
+}
+
+void generate_walls(const case_config& c, engine::particle_store& virt) {
+  add_wall_columns(virt);
   struct point {
     double x, y, nx, ny, s;
   };
@@ -244,18 +285,20 @@ void generate_walls(const case_config& c, engine::particle_store& virt) {
   }
   // Merge particles closer than smin/2 to a later one: the later one keeps the mean normal.
   std::vector<std::uint8_t> keep(pts.size(), 1);
-  for (std::size_t a = 0; a < pts.size(); ++a)
-    for (std::size_t b = a + 1; b < pts.size(); ++b)
-      if (std::hypot(pts[a].x - pts[b].x, pts[a].y - pts[b].y) < 0.5 * smin) {
-        double nx = pts[a].nx + pts[b].nx, ny = pts[a].ny + pts[b].ny;
-        const double l = std::hypot(nx, ny);
-        if (l > 1e-12) {
-          pts[b].nx = nx / l;
-          pts[b].ny = ny / l;
-        }
-        keep[a] = 0;
-        break;
-      }
+  std::vector<double> x(pts.size()), y(pts.size());
+  for (std::size_t a = 0; a < pts.size(); ++a) x[a] = pts[a].x, y[a] = pts[a].y;
+  const auto into = first_later_within(x, y, 0.5 * smin);
+  for (std::size_t a = 0; a < pts.size(); ++a) {
+    const std::size_t b = into[a];
+    if (b == no_partner) continue;
+    double nx = pts[a].nx + pts[b].nx, ny = pts[a].ny + pts[b].ny;
+    const double l = std::hypot(nx, ny);
+    if (l > 1e-12) {
+      pts[b].nx = nx / l;
+      pts[b].ny = ny / l;
+    }
+    keep[a] = 0;
+  }
   for (std::size_t a = 0; a < pts.size(); ++a) {
     if (!keep[a]) continue;
     const auto k = virt.append(1);

@@ -10,6 +10,7 @@
 ///    a marker; particles closer than Δv_min/2 to a later one are merged into the later one with the
 ///    normalised mean normal (the bisector at a shared corner).
 
+#include <span>
 #include <vector>
 
 #include "engine/particle_store.hpp"
@@ -20,6 +21,12 @@ namespace swsph::systems {
 /// Particles along one axis for length `length` and requested spacing `spacing` (scheme.md §4).
 std::size_t lattice_count(double length, double spacing);
 
+/// Registers the columns generate_fluid fills (position, velocity, half velocity, h, h0, area).
+void add_fluid_columns(engine::particle_store& fluid);
+/// Registers the columns generate_bed fills.
+void add_bed_columns(engine::particle_store& bed);
+/// Registers the columns generate_walls fills.
+void add_wall_columns(engine::particle_store& virt);
 /// Appends the fluid blocks' particles to `fluid`: position, velocity (both u and û), h, h0, area. For each
 /// particle, `surface_or_depth[k]` receives (is_surface, value) in append order.
 void generate_fluid(const case_config& c, engine::particle_store& fluid,
@@ -41,6 +48,11 @@ void generate_open_boundaries(const case_config& c, engine::particle_store& buff
 /// Registers the buffer set's columns (also used when a checkpoint is restored).
 void add_open_boundary_columns(engine::particle_store& buffer);
 
+/// first_later_within's value for a point with no partner.
+inline constexpr std::size_t no_partner = static_cast<std::size_t>(-1);
+/// For each point a, the smallest index b > a with |p_a − p_b| < r (std::hypot), or no_partner: the partner
+/// the wall merge folds a into. O(N log N) (a sort by cell), for any spread of the points.
+std::vector<std::size_t> first_later_within(std::span<const double> x, std::span<const double> y, double r);
 /// Appends virtual wall particles: position, normal, wall_spacing.
 void generate_walls(const case_config& c, engine::particle_store& virt);
 

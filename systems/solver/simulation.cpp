@@ -16,7 +16,6 @@
 #include "engine/neighbour_list.hpp"
 #include "components/particle.hpp"
 #include "components/shallow_water.hpp"
-#include "engine/binary_io.hpp"
 #include "engine/error.hpp"
 #include "systems/bed_interpolation/bed_interpolation.hpp"
 #include "systems/cell_sort/cell_sort.hpp"
@@ -274,36 +273,44 @@ engine::pipeline simulation::make_pipeline(bool initialisation) {
   return recipe.build(registry_);
 }
 
+void add_solver_fluid_columns(engine::particle_store& fluid) {
+  fluid.add<mass>();
+  fluid.add<reference_mass>();
+  fluid.add<density>();
+  fluid.add<depth>();
+  fluid.add<reference_depth>();
+  fluid.add<search_smoothing_length>();
+  fluid.add<alpha>();
+  fluid.add<continuity_rate>();
+  fluid.add<internal_accel_x>();
+  fluid.add<internal_accel_y>();
+  fluid.add<accel_x>();
+  fluid.add<accel_y>();
+  fluid.add<bed_elevation>();
+  fluid.add<bed_gradient_x>();
+  fluid.add<bed_gradient_y>();
+  fluid.add<bed_curvature>();
+  fluid.add<manning>();
+  fluid.add<correction_matrix>();
+  fluid.add<grad_depth_x>();
+  fluid.add<grad_depth_y>();
+  fluid.add<grad_u_x>();
+  fluid.add<grad_u_y>();
+  fluid.add<grad_v_x>();
+  fluid.add<grad_v_y>();
+  fluid.add_column<real>("surface_elevation");  // b + d, filled by the field output
+}
+
+void simulation::check_interrupt(const char* stage) const {
+  if (interrupt_ && *interrupt_) throw engine::interrupted_error(std::string("interrupted during set-up (") + stage + ")");
+}
+
 void simulation::create_sets(std::vector<std::pair<bool, double>>* init) {
   auto& fluid = world_.add_set("fluid");
+  check_interrupt("fluid particles");
   generate_fluid(case_, fluid, init);
-  for (auto* col : {&fluid}) {
-    col->add<mass>();
-    col->add<reference_mass>();
-    col->add<density>();
-    col->add<depth>();
-    col->add<reference_depth>();
-    col->add<search_smoothing_length>();
-    col->add<alpha>();
-    col->add<continuity_rate>();
-    col->add<internal_accel_x>();
-    col->add<internal_accel_y>();
-    col->add<accel_x>();
-    col->add<accel_y>();
-    col->add<bed_elevation>();
-    col->add<bed_gradient_x>();
-    col->add<bed_gradient_y>();
-    col->add<bed_curvature>();
-    col->add<manning>();
-    col->add<correction_matrix>();
-    col->add<grad_depth_x>();
-    col->add<grad_depth_y>();
-    col->add<grad_u_x>();
-    col->add<grad_u_y>();
-    col->add<grad_v_x>();
-    col->add<grad_v_y>();
-    col->add_column<real>("surface_elevation");  // b + d, filled by the field output
-  }
+  check_interrupt("fluid particles");
+  add_solver_fluid_columns(fluid);
   {
     auto hs = fluid.get<search_smoothing_length>();
     auto h = fluid.get<smoothing_length>();
@@ -311,6 +318,7 @@ void simulation::create_sets(std::vector<std::pair<bool, double>>* init) {
   }
   if (has_walls()) {
     generate_walls(case_, world_.add_set("virtual"));
+    check_interrupt("wall particles");
     auto& lines = world_.emplace<std::vector<wall_line>>(wall_segments_resource);
     for (const auto& w : case_.walls) lines.push_back({w.x0, w.y0, w.x1, w.y1});
   }
@@ -326,6 +334,7 @@ void simulation::create_sets(std::vector<std::pair<bool, double>>* init) {
     } catch (const engine::input_error& e) {
       throw engine::input_error(case_.path + ": key 'bed.file': " + e.what());
     }
+    check_interrupt("bed particles");
   }
 }
 
@@ -349,6 +358,7 @@ void simulation::initialise() {
     s->prepare(pre);
     s->run_step(world_);
     world_.commands().apply(world_);  // particles without bed are gone
+    check_interrupt("bed interpolation");
     auto V = bed.get<area>();
     const real vmin = *std::min_element(V.begin(), V.end());
     st.bed_dt_length = st.h_over_dx * (st.dim == 2 ? std::sqrt(vmin) : vmin);
@@ -390,8 +400,10 @@ void simulation::initialise() {
     st.epsilon = real(0.1) * *std::max_element(h0.begin(), h0.end());
   }
   finish_setup();
+  check_interrupt("pipelines");
   init_scheduler_->prepare(init_);
   init_scheduler_->run_step(world_);
+  check_interrupt("initial depth");
   if (case_.splitting.enabled || case_.merging.enabled) {
     // Split and merge triggers: ratio × the largest particle area after the initial density solve (§4).
     auto m = fluid.get<mass>();
@@ -416,141 +428,6 @@ void simulation::finish_setup() {
     for (auto& n : pl->nodes()) n.sys->attach(world_);
   scheduler_->prepare(step_);
   scheduler_->add_observer(&profiler_);
-}
-
-namespace {
-constexpr char checkpoint_magic[8] = {'S', 'W', 'S', 'P', 'H', 'C', 'K', '1'};
-template <class T>
-void put(std::ostream& os, const T& v) {
-  engine::put_binary(os, v);
-}
-template <class T>
-T take(std::istream& is) {
-  return engine::take_binary<T>(is);
-}
-void put_string(std::ostream& os, const std::string& s) { engine::put_binary_string(os, s); }
-std::string take_string(std::istream& is, const std::string& path) {
-  try {
-    return engine::take_binary_string(is, "checkpoint '" + path + "'");
-  } catch (const engine::lookup_error& e) {
-    throw engine::input_error(e.what());
-  }
-}
-/// Reads the header; leaves `is` at the state.
-case_config read_header(std::istream& is, const std::string& path) {
-  char magic[8];
-  is.read(magic, 8);
-  if (!is || std::memcmp(magic, checkpoint_magic, 8) != 0)
-    throw engine::input_error("'" + path + "' is not a swsph checkpoint");
-  const auto real_size = take<std::uint32_t>(is);
-  if (real_size != sizeof(real))
-    throw engine::input_error("checkpoint '" + path + "' was written by a build with another real type");
-  const auto case_path = take_string(is, path);
-  const auto text = take_string(is, path);
-  const auto n = take<std::uint64_t>(is);
-  std::vector<std::string> overrides;
-  for (std::uint64_t k = 0; k < n && is; ++k) overrides.push_back(take_string(is, path));
-  return load_case_text(text, case_path, overrides);
-}
-}  // namespace
-
-void simulation::save_checkpoint(const std::string& path, double extra) const {
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream os(tmp, std::ios::binary | std::ios::trunc);
-    if (!os) throw engine::input_error("cannot write checkpoint '" + tmp + "'");
-    os.write(checkpoint_magic, 8);
-    put<std::uint32_t>(os, sizeof(real));
-    put_string(os, case_.path);
-    put_string(os, case_.source);
-    put<std::uint64_t>(os, case_.overrides.size());
-    for (const auto& o : case_.overrides) put_string(os, o);
-    auto& w = const_cast<engine::world&>(world_);
-    put(os, w.clock());
-    put(os, w.get<solver_settings>(settings_resource));
-    put(os, extra);
-    put<std::uint64_t>(os, step_.nodes().size());
-    for (const auto& n : step_.nodes()) {
-      std::ostringstream state;
-      n.sys->save_state(state);
-      put_string(os, n.sys->name());
-      put_string(os, state.str());
-    }
-    const auto names = w.set_names();
-    put<std::uint64_t>(os, names.size());
-    for (const auto& name : names) w.set(name).save(os);
-    // The neighbour lists built at the end of the last step are read by the next step's forces.
-    std::vector<std::string> lists;
-    for (auto nl : {neighbours::fluid_fluid, neighbours::fluid_virtual, neighbours::fluid_bed,
-                    neighbours::fluid_open_boundary})
-      if (w.has(nl)) lists.emplace_back(nl);
-    put<std::uint64_t>(os, lists.size());
-    for (const auto& name : lists) {
-      const auto& l = w.get<engine::neighbour_list>(name);
-      put_string(os, name);
-      put<std::uint64_t>(os, l.offset.size());
-      os.write(reinterpret_cast<const char*>(l.offset.data()), static_cast<std::streamsize>(l.offset.size() * 4));
-      put<std::uint64_t>(os, l.index.size());
-      os.write(reinterpret_cast<const char*>(l.index.data()), static_cast<std::streamsize>(l.index.size() * 4));
-    }
-    if (!os) throw engine::input_error("error while writing checkpoint '" + tmp + "'");
-  }
-  std::error_code ec;
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) throw engine::input_error("cannot move checkpoint to '" + path + "': " + ec.message());
-}
-
-case_config simulation::checkpoint_case(const std::string& path) {
-  std::ifstream is(path, std::ios::binary);
-  if (!is) throw engine::input_error("checkpoint '" + path + "' does not exist or cannot be read");
-  return read_header(is, path);
-}
-
-double simulation::restore(const std::string& path) {
-  std::ifstream is(path, std::ios::binary);
-  if (!is) throw engine::input_error("checkpoint '" + path + "' does not exist or cannot be read");
-  (void)read_header(is, path);
-  create_sets(nullptr);
-  auto& w = world_;
-  w.clock() = take<engine::sim_clock>(is);
-  w.get<solver_settings>(settings_resource) = take<solver_settings>(is);
-  const double extra = take<double>(is);
-  finish_setup();
-  const auto nodes = take<std::uint64_t>(is);
-  if (nodes != step_.nodes().size())
-    throw engine::input_error("checkpoint '" + path + "' holds another pipeline (" + std::to_string(nodes) +
-                              " systems, this case builds " + std::to_string(step_.nodes().size()) + ")");
-  for (std::uint64_t k = 0; k < nodes; ++k) {
-    const auto name = take_string(is, path);
-    const auto state = take_string(is, path);
-    auto& n = step_.nodes()[step_.index_of(name)];
-    std::istringstream ss(state);
-    n.sys->load_state(ss);
-  }
-  const auto sets = take<std::uint64_t>(is);
-  try {
-    for (std::uint64_t k = 0; k < sets; ++k) {
-      const auto pos = is.tellg();
-      const auto name = take_string(is, path);
-      is.seekg(pos);
-      if (!w.has_set(name)) throw engine::input_error("checkpoint '" + path + "' has a set '" + name + "' this case lacks");
-      w.set(name).load(is);
-    }
-  } catch (const engine::lookup_error& e) {
-    throw engine::input_error("checkpoint '" + path + "': " + e.what());
-  }
-  const auto lists = take<std::uint64_t>(is);
-  for (std::uint64_t k = 0; k < lists && is; ++k) {
-    const auto name = take_string(is, path);
-    if (!w.has(name)) throw engine::input_error("checkpoint '" + path + "' has a list '" + name + "' this case lacks");
-    auto& l = w.get<engine::neighbour_list>(name);
-    l.offset.resize(take<std::uint64_t>(is));
-    is.read(reinterpret_cast<char*>(l.offset.data()), static_cast<std::streamsize>(l.offset.size() * 4));
-    l.index.resize(take<std::uint64_t>(is));
-    is.read(reinterpret_cast<char*>(l.index.data()), static_cast<std::streamsize>(l.index.size() * 4));
-  }
-  if (!is) throw engine::input_error("checkpoint '" + path + "' is truncated");
-  return extra;
 }
 
 void simulation::step(double stop) {

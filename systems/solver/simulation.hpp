@@ -41,6 +41,10 @@ solver_settings settings_from_case(const case_config& c);
 /// case file and the key (an unknown name lists the available plug-ins).
 void validate_plugins(const case_config& c, const engine::system_registry& registry);
 
+/// Registers the fluid columns the solver's systems use beyond those the generator fills (mass, density,
+/// depth, gradients, accelerations, bed values, ...).
+void add_solver_fluid_columns(engine::particle_store& fluid);
+
 /// A running simulation of one case.
 class simulation {
  public:
@@ -57,7 +61,8 @@ class simulation {
   /// Runs steps until the clock reaches `t` (steps land on it exactly), or until `*interrupt` becomes true
   /// between two steps (see set_interrupt).
   void advance_to(double t);
-  /// Flag polled between steps (e.g. set by SIGINT); nullptr = none.
+  /// Flag polled between steps (e.g. set by SIGINT) and between the stages of initialise() and restore(),
+  /// which throw engine::interrupted_error when it is set; nullptr = none.
   void set_interrupt(const volatile std::sig_atomic_t* flag) { interrupt_ = flag; }
   /// Called after every step of advance_to (progress display); empty = none.
   void set_step_callback(std::function<void()> f) { on_step_ = std::move(f); }
@@ -111,6 +116,7 @@ class simulation {
   engine::pipeline make_pipeline(bool initialisation);
   void create_sets(std::vector<std::pair<bool, double>>* init);
   void finish_setup();
+  void check_interrupt(const char* stage) const;
 
   case_config case_;
   const engine::system_registry& registry_;

@@ -55,3 +55,17 @@ add_test(NAME app_custom_pipeline COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:c
 add_test(NAME cli_gauges_across_restart COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:swsph>
          -DCASE=${SWSPH_CASES}/box_obstacle/case.toml -DOUT=${CMAKE_CURRENT_BINARY_DIR}/out_gauge_restart
          -P ${CMAKE_CURRENT_SOURCE_DIR}/check_gauge_restart.cmake)
+# SIGTERM and SIGINT stop a run cleanly, while stepping (checkpoint, metrics, summary; exit 143 / 130) and during
+# set-up (exit 143, a summary saying so).
+add_test(NAME cli_signals COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_signals.py $<TARGET_FILE:swsph>
+         ${SWSPH_CASES} ${CMAKE_CURRENT_BINARY_DIR}/out_signals)
+set_tests_properties(cli_signals PROPERTIES TIMEOUT 300)
+# Mutated bundled cases (tests/apps/check_mutations.py, fixed seed): each is rejected with exit 2 naming the file
+# or runs to a designed end within its time bound, never a signal, an internal error or a hang. 40 mutants here
+# (about 10 s); `ctest -L stress -R cli_mutations_large` runs 400 (about 2 min).
+add_test(NAME cli_mutations COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_mutations.py $<TARGET_FILE:swsph>
+         ${SWSPH_CASES} ${CMAKE_CURRENT_BINARY_DIR}/out_mutations 40 17)
+set_tests_properties(cli_mutations PROPERTIES TIMEOUT 600)
+add_test(NAME cli_mutations_large COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_mutations.py
+         $<TARGET_FILE:swsph> ${SWSPH_CASES} ${CMAKE_CURRENT_BINARY_DIR}/out_mutations_large 400 1717)
+set_tests_properties(cli_mutations_large PROPERTIES TIMEOUT 3600 LABELS "validation;stress")

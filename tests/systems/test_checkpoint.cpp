@@ -4,6 +4,7 @@
 // here, so an uninitialised read — which a fresh heap hides — shows up as a difference; it found one.)
 #include <doctest/doctest.h>
 
+#include <csignal>
 #include <cstdio>
 #include <cstring>
 #include <fstream>
@@ -96,5 +97,30 @@ TEST_CASE("a file that is not a checkpoint is a clear error") {
                        engine::input_error);
   CHECK_THROWS_WITH_AS(systems::simulation::checkpoint_case("no_such_file.bin"), doctest::Contains("does not exist"),
                        engine::input_error);
+  std::remove(path.c_str());
+}
+
+// A stop request (SIGINT/SIGTERM flag) raised during set-up ends initialise() and restore() at their next
+// stage with interrupted_error, instead of running on.
+TEST_CASE("a stop request during set-up or restore is an interrupted_error") {
+  engine::system_registry reg;
+  systems::register_solver_systems(reg);
+  const auto cfg = systems::load_case(dbdb, {"time.end=0.12"});
+  volatile std::sig_atomic_t flag = 0;
+  const std::string path = "test_checkpoint_interrupt.bin";
+  {
+    systems::simulation a(cfg, engine::backend_kind::serial, 1, reg);
+    a.set_interrupt(&flag);
+    a.initialise();  // not raised: runs
+    a.save_checkpoint(path, 0);
+  }
+  flag = 15;
+  systems::simulation b(cfg, engine::backend_kind::serial, 1, reg);
+  b.set_interrupt(&flag);
+  CHECK_THROWS_WITH_AS(b.initialise(), doctest::Contains("interrupted during set-up (fluid particles)"),
+                       engine::interrupted_error);
+  systems::simulation c(cfg, engine::backend_kind::serial, 1, reg);
+  c.set_interrupt(&flag);
+  CHECK_THROWS_AS(c.restore(path), engine::interrupted_error);
   std::remove(path.c_str());
 }
