@@ -23,6 +23,14 @@ add_library(swsph_systems STATIC
   output/shepard_sampler.cpp
   output/vtu_writer.cpp
   setup/case_file.cpp
+  setup/case_reader/bed_table.cpp
+  setup/case_reader/consistency_checks.cpp
+  setup/case_reader/fluid_wall_tables.cpp
+  setup/case_reader/open_boundary_tables.cpp
+  setup/case_reader/plugin_tables.cpp
+  setup/case_reader/run_tables.cpp
+  setup/case_reader/table_reader.cpp
+  setup/case_reader/zone_tables.cpp
   setup/initial_particles.cpp
   solver/simulation.cpp
   solver/solver_settings.cpp

@@ -1,7 +1,8 @@
 #pragma once
 /// \file case_file.hpp
 /// Case files (`cases/<name>/case.toml`, toml++), read strictly: every key is known, typed and range
-/// checked, and every error names the file, the key and the expected form. Nothing the user wrote wrongly
+/// checked, and every error names the file, the key and the expected form. The readers of the tables live in
+/// systems/setup/case_reader/ (one file per group of tables, listed in its tables.hpp). Nothing the user wrote wrongly
 /// is silently defaulted; keys the user did not write take the documented defaults.
 ///
 /// Tables and keys:

@@ -1,0 +1,83 @@
+/// \file bed_table.cpp
+/// The [bed] table and its [[bed.block]] tables.
+
+#include "systems/setup/case_reader/tables.hpp"
+
+#include <filesystem>
+
+namespace swsph::systems::case_reader {
+
+void read_bed_table(const std::string& path, const toml::table& tab, case_config& c) {
+  const bool two_d = c.dimension == 2;
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  table_reader t(path, "bed", tab);
+  bed_config b;
+  b.profile = t.text("profile").value_or("");
+  if (b.profile != "flat" && b.profile != "plane" && b.profile != "blocks" && b.profile != "cosine_hump" &&
+      b.profile != "paraboloid" && b.profile != "file")
+    t.fail("profile", "flat, plane, blocks, cosine_hump, paraboloid or file, got '" + b.profile + "'");
+  b.h_over_dx = t.positive("h_over_dx", 1.2);
+  b.manning = read_nonneg(t, "manning", 0.0);
+  if (b.profile == "file") {
+    auto f = t.text("file");
+    if (!f) t.fail("file", "a CSV file name (the key is missing)");
+    b.file = (fs::path(path).parent_path() / *f).string();
+    if (!fs::exists(b.file, ec)) t.fail("file", "an existing file, but '" + b.file + "' does not exist");
+  } else {
+    b.spacing = b.profile == "flat" ? t.positive("spacing", c.fluid.empty() ? 1.0 : c.fluid.front().spacing)
+                                    : t.positive("spacing");
+    const double margin = 2 * b.spacing;
+    auto x = t.range("x");
+    std::tie(b.x_min, b.x_max) = x ? *x : std::pair{c.x_min - margin, c.x_max + margin};
+    if (two_d) {
+      auto y = t.range("y");
+      std::tie(b.y_min, b.y_max) = y ? *y : std::pair{c.y_min - margin, c.y_max + margin};
+    }
+  }
+  if (b.profile == "flat") {
+    b.elevation = t.number("elevation", "an elevation in m").value_or(0.0);
+    b.particles = read_bool(t, tab, "particles", false);
+  }
+  if (b.profile == "blocks") {
+    b.elevation = t.number("elevation", "the base elevation in m").value_or(0.0);
+    t.mark("block");
+    auto* node = tab.get("block");
+    auto* arr = node ? node->as_array() : nullptr;
+    if (!arr || !arr->is_array_of_tables() || arr->empty()) t.fail("block", "one or more [[bed.block]] tables");
+    for (std::size_t k = 0; k < arr->size(); ++k) {
+      table_reader bt(path, "bed.block[" + std::to_string(k) + "]", *(*arr)[k].as_table());
+      bed_config::block blk{};
+      std::tie(blk.x_min, blk.x_max, blk.y_min, blk.y_max) = bt.rectangle(two_d);
+      blk.height = bt.positive("height");
+      bt.finish();
+      b.blocks.push_back(blk);
+    }
+  }
+  if (b.profile == "plane") {
+    b.elevation = t.number("elevation", "the elevation at x = y = 0 in m").value_or(0.0);
+    if (two_d) {
+      auto sl = t.numbers("slope", 2);
+      if (!sl) t.fail("slope", "an array [db/dx, db/dy] (the key is missing)");
+      b.slope_x = (*sl)[0];
+      b.slope_y = (*sl)[1];
+    } else {
+      b.slope_x = t.required_number("slope", "the slope db/dx");
+    }
+  }
+  if (b.profile == "cosine_hump") {
+    b.centre_x = t.required_number("centre", "the hump centre x in m");
+    b.width = t.positive("width");
+    b.height = t.required_number("height", "the hump height in m");
+  }
+  if (b.profile == "paraboloid") {
+    std::tie(b.centre_x, b.centre_y) = two_d ? read_point(t, "centre")
+                                             : std::pair{t.required_number("centre", "the centre x in m"), 0.0};
+    b.radius = t.positive("radius");
+    b.height = t.required_number("height", "z0 in m");
+  }
+  t.finish();
+  c.bed = b;
+}
+
+}  // namespace swsph::systems::case_reader

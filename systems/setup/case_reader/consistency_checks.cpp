@@ -1,0 +1,81 @@
+/// \file consistency_checks.cpp
+/// Checks across tables, once every table is read: gauges, walls and the dam inside the domain, sizes that would exhaust memory, measured columns present.
+
+#include "systems/setup/case_reader/tables.hpp"
+
+#include <algorithm>
+#include <fstream>
+
+namespace swsph::systems::case_reader {
+
+void check_consistency(const std::string& path, const case_config& c) {
+  const bool two_d = c.dimension == 2;
+  if (c.reference.type == "gauges" && c.gauges.empty())
+    throw input_error(path + ": [reference] type = \"gauges\" needs [[gauge]] tables");
+  if (!c.output.gauge_columns.empty() && c.gauges.empty())
+    throw input_error(path + ": key 'output.gauge_columns': expected [[gauge]] tables to sample the columns at");
+  // Consistency checks across tables.
+  const double ex = 1e-9 * std::max({1.0, std::abs(c.x_max - c.x_min), std::abs(c.y_max - c.y_min)});
+  auto inside = [&](double x, double y) {
+    return x >= c.x_min - ex && x <= c.x_max + ex && (!two_d || (y >= c.y_min - ex && y <= c.y_max + ex));
+  };
+  for (std::size_t g = 0; g < c.gauges.size(); ++g) {
+    const auto& gc = c.gauges[g];
+    if (!inside(gc.x, gc.y))
+      throw input_error(path + ": key 'gauge[" + std::to_string(g) + "].x': the gauge lies outside the [domain]");
+    for (std::size_t h = 0; h < g; ++h)
+      if (c.gauges[h].name == gc.name)
+        throw input_error(path + ": key 'gauge[" + std::to_string(g) + "].name': '" + gc.name +
+                          "' is used by gauge[" + std::to_string(h) + "] too");
+  }
+  for (std::size_t w = 0; w < c.walls.size(); ++w) {
+    const auto& s = c.walls[w];
+    if (!inside(s.x0, s.y0) || !inside(s.x1, s.y1))
+      throw input_error(path + ": [[wall]] " + std::to_string(w) + " (segment from (" + table_reader::fmt(s.x0) +
+                        ", " + table_reader::fmt(s.y0) + ")) lies outside the [domain]");
+    const double len = std::hypot(s.x1 - s.x0, s.y1 - s.y0);
+    if (two_d && len > 0 && std::abs((s.x1 - s.x0) * s.nx + (s.y1 - s.y0) * s.ny) > 0.99 * len)
+      throw input_error(path + ": [[wall]] " + std::to_string(w) + ": the normal is (nearly) parallel to the wall");
+  }
+  if ((c.reference.type == "ritter" || c.reference.type == "stoker") &&
+      (c.reference.dam <= c.x_min || c.reference.dam >= c.x_max))
+    throw input_error(path + ": key 'reference.dam': expected a position inside the [domain]");
+  // Sizes that would exhaust memory: refuse them with the key at fault instead of failing to allocate.
+  constexpr double max_particles = 2e8, max_outputs = 1e6;
+  for (std::size_t b = 0; b < c.fluid.size(); ++b) {
+    const auto& f = c.fluid[b];
+    const double n = (std::floor((f.x_max - f.x_min) / f.spacing) + 1) *
+                     (two_d ? std::floor((f.y_max - f.y_min) / f.spacing) + 1 : 1.0);
+    if (n > max_particles)
+      throw input_error(path + ": key 'fluid[" + std::to_string(b) + "].spacing': gives " + table_reader::fmt(n) +
+                        " particles (more than " + table_reader::fmt(max_particles) + ")");
+  }
+  if (c.bed && c.bed->profile != "file" && (c.bed->profile != "flat" || c.bed->particles)) {
+    const auto& b = *c.bed;
+    const double n = (std::floor((b.x_max - b.x_min) / b.spacing) + 1) *
+                     (two_d ? std::floor((b.y_max - b.y_min) / b.spacing) + 1 : 1.0);
+    if (n > max_particles)
+      throw input_error(path + ": key 'bed.spacing': gives " + table_reader::fmt(n) + " bed particles (more than " +
+                        table_reader::fmt(max_particles) + ")");
+  }
+  if (c.t_end / c.output_interval > max_outputs)
+    throw input_error(path + ": key 'time.output_interval': gives " + table_reader::fmt(c.t_end / c.output_interval) +
+                      " outputs (more than " + table_reader::fmt(max_outputs) + ")");
+  if (c.reference.type == "gauges") {
+    std::ifstream mf(c.reference.file);
+    std::string header;
+    std::getline(mf, header);
+    for (std::size_t g = 0; g < c.gauges.size(); ++g) {
+      const auto& want = c.gauges[g].measured;
+      bool found = false;
+      std::stringstream ss(header);
+      std::string col;
+      while (std::getline(ss, col, ',')) found = found || col == want;
+      if (!found)
+        throw input_error(path + ": key 'gauge[" + std::to_string(g) + "].measured': no column '" + want + "' in '" +
+                          c.reference.file + "'");
+    }
+  }
+}
+
+}  // namespace swsph::systems::case_reader

@@ -1,0 +1,108 @@
+/// \file zone_tables.cpp
+/// [splitting] and [merging] with their zones, [[gauge]] and [[probe]] tables.
+
+#include "systems/setup/case_reader/tables.hpp"
+
+namespace swsph::systems::case_reader {
+
+namespace {
+
+/// The [[<table>.zone]] rectangles of [splitting] / [merging] (x, y, area_ratio defaulting to `ratio`).
+std::vector<splitting_config::zone> read_zones(table_reader& t, const toml::table& tab, const std::string& path,
+                                               const std::string& table, double ratio, bool two_d) {
+  std::vector<splitting_config::zone> zones;
+  t.mark("zone");
+  auto* node = tab.get("zone");
+  if (!node) return zones;
+  auto* arr = node->as_array();
+  if (!arr || !arr->is_array_of_tables()) t.fail("zone", "[[" + table + ".zone]] tables");
+  for (std::size_t z = 0; z < arr->size(); ++z) {
+    table_reader zt(path, table + ".zone[" + std::to_string(z) + "]", *(*arr)[z].as_table());
+    splitting_config::zone zone{};
+    std::tie(zone.x_min, zone.x_max, zone.y_min, zone.y_max) = zt.rectangle(two_d);
+    zone.area_ratio = zt.positive("area_ratio", ratio);
+    zt.finish();
+    zones.push_back(zone);
+  }
+  return zones;
+}
+
+}  // namespace
+
+void read_splitting_table(const std::string& path, const toml::table& tab, case_config& c) {
+  const bool two_d = c.dimension == 2;
+  table_reader t(path, "splitting", tab);
+  auto& sp = c.splitting;
+  sp.enabled = true;
+  sp.eta = t.positive("eta", 0.4);
+  sp.alpha = t.positive("alpha", 0.9);
+  sp.min_depth = read_nonneg(t, "min_depth", 1e-4);
+  sp.area_ratio = t.positive("area_ratio", 0.9);
+  sp.zones = read_zones(t, tab, path, "splitting", sp.area_ratio, two_d);
+  if (sp.zones.empty()) t.fail("zone", "at least one [[splitting.zone]]");
+  t.finish();
+}
+
+void read_merging_table(const std::string& path, const toml::table& tab, case_config& c) {
+  const bool two_d = c.dimension == 2;
+  table_reader t(path, "merging", tab);
+  auto& mg = c.merging;
+  mg.enabled = true;
+  mg.area_ratio = t.positive("area_ratio", 0.5);
+  mg.zones = read_zones(t, tab, path, "merging", mg.area_ratio, two_d);
+  for (std::size_t z = 0; z < mg.zones.size(); ++z)
+    for (std::size_t k = 0; k < c.splitting.zones.size(); ++k) {
+      const auto& zone = mg.zones[z];
+      const auto& sz = c.splitting.zones[k];
+      if (zone.x_min < sz.x_max && sz.x_min < zone.x_max && zone.y_min < sz.y_max && sz.y_min < zone.y_max)
+        throw input_error(path + ": key 'merging.zone[" + std::to_string(z) +
+                          "].x': expected a zone that does not overlap splitting.zone[" + std::to_string(k) +
+                          "] (particles would be split and merged back)");
+    }
+  if (mg.zones.empty()) t.fail("zone", "at least one [[merging.zone]]");
+  t.finish();
+}
+
+void read_gauge_tables(const std::string& path, const toml::array& arr, case_config& c) {
+  const bool two_d = c.dimension == 2;
+  for (std::size_t g = 0; g < arr.size(); ++g) {
+    table_reader t(path, "gauge[" + std::to_string(g) + "]", *arr[g].as_table());
+    gauge_config gc;
+    gc.name = t.text("name").value_or("");
+    if (!snake_case(gc.name))
+      t.fail("name", "a snake_case name (a-z, 0-9, _)");
+    gc.x = t.required_number("x", "the gauge x in m");
+    gc.y = two_d ? t.required_number("y", "the gauge y in m") : 0.0;
+    gc.measured = t.text("measured").value_or(gc.name + "_m");
+    t.finish();
+    c.gauges.push_back(gc);
+  }
+}
+
+void read_probe_tables(const std::string& path, const toml::array& arr, case_config& c) {
+  const bool two_d = c.dimension == 2;
+  for (std::size_t k = 0; k < arr.size(); ++k) {
+    table_reader t(path, "probe[" + std::to_string(k) + "]", *arr[k].as_table());
+    probe_config pc;
+    pc.name = t.text("name").value_or("");
+    if (!snake_case(pc.name))
+      t.fail("name", "a snake_case name (a-z, 0-9, _)");
+    if (two_d) {
+      std::tie(pc.x0, pc.y0) = read_point(t, "start");
+      std::tie(pc.x1, pc.y1) = read_point(t, "end");
+    } else {
+      pc.x0 = t.required_number("start", "the start x in m");
+      pc.x1 = t.required_number("end", "the end x in m");
+    }
+    pc.points = read_count(t, "points", 0, 2);
+    if (pc.points < 2) t.fail("points", "an integer >= 2 (the key is missing)");
+    if (pc.points > 100000) t.fail("points", "at most 100000 points");
+    t.finish();
+    for (std::size_t h = 0; h < c.probes.size(); ++h)
+      if (c.probes[h].name == pc.name)
+        throw input_error(path + ": key 'probe[" + std::to_string(k) + "].name': '" + pc.name + "' is used twice");
+    c.probes.push_back(pc);
+  }
+}
+
+}  // namespace swsph::systems::case_reader
