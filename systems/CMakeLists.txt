@@ -25,6 +25,7 @@ add_library(swsph_systems STATIC
   setup/case_file.cpp
   setup/case_reader/bed_table.cpp
   setup/case_reader/consistency_checks.cpp
+  setup/case_reader/duplicate_checks.cpp
   setup/case_reader/fluid_wall_tables.cpp
   setup/case_reader/open_boundary_tables.cpp
   setup/case_reader/plugin_tables.cpp

@@ -5,6 +5,7 @@
 ///   swsph bench-search [--sizes 1e4,1e5,1e6] [--threads 1,2] [--backend openmp,tbb] [--out FILE]
 /// Bad input (missing case, unknown backend, --threads 0, malformed case) -> message naming it, exit 2.
 /// A run that reaches an invalid state (NaN) -> message naming particle, step and time, outputs kept, exit 3.
+/// SIGINT / SIGTERM -> checkpoint and outputs so far (or, during set-up, a message), exit 130 / 143.
 
 #include <CLI/CLI.hpp>
 #include <spdlog/spdlog.h>

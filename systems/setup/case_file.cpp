@@ -88,6 +88,7 @@ case_config load_case_text(const std::string& source, const std::string& path,
   if (auto* arr = table_array("open_boundary")) read_open_boundary_tables(path, *arr, c);
   read_plugins(top, root, path, c);
   check_consistency(path, c);
+  check_duplicates(path, c);
   top.finish();
   return c;
 }

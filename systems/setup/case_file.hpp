@@ -94,6 +94,8 @@ struct wall_segment {
   double nx = 0, ny = 0;                  ///< unit normal into the fluid
   double spacing = 0;                     ///< requested spacing Δv
   bool extend_start = false, extend_end = false;  ///< corner markers
+  std::size_t table = 0;                  ///< index of the [[wall]] table it comes from (messages)
+  std::size_t part = 0;                   ///< segment of that table's polyline (0 for a straight wall)
 };
 
 /// The bed definition.

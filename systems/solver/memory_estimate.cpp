@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <fstream>
 #include <numbers>
 
 #include "engine/error.hpp"
@@ -75,7 +76,7 @@ memory_estimate estimate_memory(const case_config& c) {
   }
   // The generator holds a point list and a sort entry per particle besides the store.
   if (walls > 0)
-    e.parts.push_back({"wall particles", "wall[" + std::to_string(widest) + "].spacing", walls,
+    e.parts.push_back({"wall particles", "wall[" + std::to_string(c.walls[widest].table) + "].spacing", walls,
                        walls * (wall_bytes + 5.0 * sizeof(double) + 3.0 * sizeof(std::uint64_t))});
   double buffers = 0;
   std::size_t widest_ob = 0;
@@ -98,7 +99,14 @@ memory_estimate estimate_memory(const case_config& c) {
 
 double physical_memory_bytes() {
   const long pages = sysconf(_SC_PHYS_PAGES), page = sysconf(_SC_PAGESIZE);
-  return pages > 0 && page > 0 ? static_cast<double>(pages) * static_cast<double>(page) : 0.0;
+  double bytes = pages > 0 && page > 0 ? static_cast<double>(pages) * static_cast<double>(page) : 0.0;
+  // A job's memory limit (cgroup v2, then v1), as batch schedulers and containers set it, when it is smaller.
+  for (const char* f : {"/sys/fs/cgroup/memory.max", "/sys/fs/cgroup/memory/memory.limit_in_bytes"}) {
+    std::ifstream in(f);
+    double limit = 0;
+    if (in >> limit && limit > 0 && (bytes == 0 || limit < bytes)) bytes = limit;
+  }
+  return bytes;
 }
 
 double parse_memory_size(const std::string& text, const std::string& option) {

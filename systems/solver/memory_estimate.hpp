@@ -38,7 +38,8 @@ struct memory_estimate {
 /// Estimates the memory of `c` (see the file comment).
 memory_estimate estimate_memory(const case_config& c);
 
-/// Physical memory of this machine in bytes (0 if unknown).
+/// Physical memory of this machine in bytes, or the process's cgroup memory limit (a batch job's or a
+/// container's) when that is smaller; 0 if unknown.
 double physical_memory_bytes();
 
 /// Parses a size such as "8G", "512M", "64k" or "2e9" (bytes; suffixes k, M, G, T are powers of 1024);

@@ -28,14 +28,14 @@ void check_consistency(const std::string& path, const case_config& c) {
         throw input_error(path + ": key 'gauge[" + std::to_string(g) + "].name': '" + gc.name +
                           "' is used by gauge[" + std::to_string(h) + "] too");
   }
-  for (std::size_t w = 0; w < c.walls.size(); ++w) {
-    const auto& s = c.walls[w];
+  for (const auto& s : c.walls) {
     if (!inside(s.x0, s.y0) || !inside(s.x1, s.y1))
-      throw input_error(path + ": [[wall]] " + std::to_string(w) + " (segment from (" + table_reader::fmt(s.x0) +
-                        ", " + table_reader::fmt(s.y0) + ")) lies outside the [domain]");
+      throw input_error(path + ": " + wall_name(s) + " (from (" + table_reader::fmt(s.x0) + ", " +
+                        table_reader::fmt(s.y0) + ") to (" + table_reader::fmt(s.x1) + ", " + table_reader::fmt(s.y1) +
+                        ")) lies outside the [domain]");
     const double len = std::hypot(s.x1 - s.x0, s.y1 - s.y0);
     if (two_d && len > 0 && std::abs((s.x1 - s.x0) * s.nx + (s.y1 - s.y0) * s.ny) > 0.99 * len)
-      throw input_error(path + ": [[wall]] " + std::to_string(w) + ": the normal is (nearly) parallel to the wall");
+      throw input_error(path + ": " + wall_name(s) + ": the normal is (nearly) parallel to the wall");
   }
   if ((c.reference.type == "ritter" || c.reference.type == "stoker") &&
       (c.reference.dam <= c.x_min || c.reference.dam >= c.x_max))

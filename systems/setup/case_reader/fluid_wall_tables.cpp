@@ -12,7 +12,7 @@ namespace {
 /// fluid; at every interior vertex whose corner is concave seen from the fluid (interior angle <= 180 deg,
 /// i.e. the next segment turns towards the fluid) both segments get one extra particle beyond the vertex
 /// (scheme.md §4 corner markers).
-void read_polyline(table_reader& t, const toml::table& tab, case_config& c) {
+void read_polyline(table_reader& t, const toml::table& tab, std::size_t table, case_config& c) {
   t.mark("polyline");
   auto* arr = tab.get("polyline")->as_array();
   if (!arr || arr->size() < 2) t.fail("polyline", "an array of at least two [x, y] points");
@@ -48,6 +48,8 @@ void read_polyline(table_reader& t, const toml::table& tab, case_config& c) {
     s.nx = -sgn * (y1 - y0) / len;  // left normal of the direction (-ty, tx)
     s.ny = sgn * (x1 - x0) / len;
     s.spacing = spacing;
+    s.table = table;
+    s.part = k;
     segs.push_back(s);
   }
   for (std::size_t k = 0; k < nseg; ++k) {
@@ -111,7 +113,7 @@ void read_wall_tables(const std::string& path, const toml::array& arr, case_conf
     const auto& tab = *arr[w].as_table();
     table_reader t(path, "wall[" + std::to_string(w) + "]", tab);
     if (two_d && tab.contains("polyline")) {
-      read_polyline(t, tab, c);
+      read_polyline(t, tab, w, c);
       continue;
     }
     wall_segment s;
@@ -136,6 +138,7 @@ void read_wall_tables(const std::string& path, const toml::array& arr, case_conf
     s.nx /= nl;
     s.ny /= nl;
     s.spacing = t.positive("spacing", 0.5 * c.fluid.front().spacing);
+    s.table = w;
     t.finish();
     c.walls.push_back(s);
   }

@@ -3,6 +3,8 @@
 
 #include "systems/setup/case_reader/tables.hpp"
 
+#include <algorithm>
+#include <cctype>
 #include <filesystem>
 
 #include "systems/kernels/kernels.hpp"
@@ -13,6 +15,14 @@ void read_case_table(const std::string& path, const toml::table& tab, case_confi
   table_reader t(path, "case", tab);
   c.name = t.text("name").value_or("");
   if (c.name.empty()) t.fail("name", "a non-empty string");
+  // It names the default output folder out/<name>: never a path that leaves it.
+  const bool plain = c.name.size() <= 100 && c.name != "." && c.name != ".." &&
+                     std::all_of(c.name.begin(), c.name.end(), [](char ch) {
+                       return std::isalnum(static_cast<unsigned char>(ch)) || ch == '_' || ch == '-' || ch == '.';
+                     });
+  if (!plain)
+    t.fail("name", "a plain name of at most 100 letters, digits, '_', '-' or '.' (it names the output folder out/<name>), got '" +
+                       c.name + "'");
   c.description = t.text("description").value_or("");
   auto dim = t.integer("dimension", "1 or 2");
   if (!dim) t.fail("dimension", "1 or 2 (the key is missing)");
