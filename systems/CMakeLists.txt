@@ -18,17 +18,23 @@ add_library(swsph_systems STATIC
   merging/particle_merging.cpp
   neighbour_search/neighbour_search.cpp
   output/atomic_file.cpp
+  output/column_access.cpp
   output/field_output.cpp
+  output/output_frames.cpp
+  output/particle_csv.cpp
   output/raster_output.cpp
+  output/run_progress.cpp
   output/shepard_sampler.cpp
   output/vtu_writer.cpp
   setup/case_file.cpp
   setup/initial_particles.cpp
+  solver/run_extension.cpp
   solver/simulation.cpp
   solver/solver_settings.cpp
   sources/bed_sources.cpp
   splitting/particle_splitting.cpp
   timestep/cfl_timestep.cpp
   validation/case_metrics.cpp)
-target_link_libraries(swsph_systems PUBLIC swsph_engine Eigen3::Eigen tomlplusplus::tomlplusplus spdlog::spdlog)
+target_link_libraries(swsph_systems PUBLIC swsph_engine Eigen3::Eigen tomlplusplus::tomlplusplus spdlog::spdlog
+  nlohmann_json::nlohmann_json)
 add_subdirectory(plugins)

@@ -31,9 +31,13 @@
 #include "engine/scheduler.hpp"
 #include "systems/plugins/plugin_list.hpp"
 #include "systems/setup/initial_particles.hpp"
+#include "systems/output/atomic_file.hpp"
+#include "systems/solver/run_extension.hpp"
 #include "systems/solver/simulation.hpp"
 #include "systems/validation/case_metrics.hpp"
 #include "systems/output/field_output.hpp"
+#include "systems/output/output_frames.hpp"
+#include "systems/output/run_progress.hpp"
 
 namespace {
 
@@ -81,21 +85,6 @@ std::vector<std::string> split_list(const std::string& s) {
   return out;
 }
 
-/// Writes the fluid particles as CSV (id, x, y, u, v, depth, surface, h, mass).
-void write_particles_csv(systems::simulation& sim, const std::string& path) {
-  using namespace components;
-  auto& f = sim.world().set("fluid");
-  std::ofstream csv(path);
-  if (!csv) throw engine::input_error("cannot write '" + path + "'");
-  csv << "id,x,y,u,v,depth,surface,h,mass\n";
-  auto id = f.ids();
-  auto x = f.get<position_x>(), y = f.get<position_y>(), u = f.get<velocity_x>(), v = f.get<velocity_y>();
-  auto d = f.get<depth>(), b = f.get<bed_elevation>(), h = f.get<smoothing_length>(), m = f.get<mass>();
-  for (std::size_t i = 0; i < f.size(); ++i)
-    csv << id[i] << "," << x[i] << "," << y[i] << "," << u[i] << "," << v[i] << "," << d[i] << "," << b[i] + d[i]
-        << "," << h[i] << "," << m[i] << "\n";
-}
-
 volatile std::sig_atomic_t g_interrupt = 0;
 extern "C" void on_sigint(int) { g_interrupt = 1; }
 
@@ -105,6 +94,8 @@ struct run_options {
   std::vector<std::string> sets;
   bool quiet = false, particles_csv = false;
   double checkpoint_every = 0;
+  double progress_every = 30;  // heartbeat period [s of wall time]
+  double end = 0;              // --end: the end time (0 = the case's / checkpoint's)
 };
 
 int cmd_run(run_options ro, const common_options& o) {
@@ -113,10 +104,13 @@ int cmd_run(run_options ro, const common_options& o) {
   if (ro.case_path.empty() == ro.restart.empty())
     throw engine::input_error("give either a case file or --restart CHECKPOINT");
   if (ro.checkpoint_every < 0) throw engine::input_error("--checkpoint-every must be > 0 s");
+  if (ro.end < 0) throw engine::input_error("--end must be a time > 0 s");
+  if (ro.end > 0) ro.sets.push_back("time.end=" + systems::format_exact(ro.end));
+  // A restart continues the checkpoint's case; --end and new output times extend it (run_extension.hpp).
+  const auto saved = ro.restart.empty() ? systems::case_config{} : systems::simulation::checkpoint_case(ro.restart);
   const auto cfg = ro.restart.empty() ? systems::load_case(ro.case_path, ro.sets)
-                                      : systems::simulation::checkpoint_case(ro.restart);
-  if (!ro.restart.empty() && !ro.sets.empty())
-    throw engine::input_error("--set cannot change a restarted run (the checkpoint carries the case)");
+                   : ro.sets.empty()  ? saved
+                                      : systems::extended_case(saved, ro.sets);
   auto& out_dir = ro.out_dir;
   if (out_dir.empty())
     out_dir = ro.restart.empty() ? "out/" + cfg.name
@@ -141,6 +135,7 @@ int cmd_run(run_options ro, const common_options& o) {
     mass0 = sim.total_mass();
   } else {
     mass0 = sim.restore(ro.restart);
+    if (!ro.sets.empty()) systems::check_extension(saved, cfg, sim.world().clock().time);
     spdlog::info("restarted from {} at t = {} s (step {})", ro.restart, sim.world().clock().time,
                  sim.world().clock().step);
   }
@@ -158,7 +153,7 @@ int cmd_run(run_options ro, const common_options& o) {
   const double t_start = sim.world().clock().time;
   systems::case_metrics metrics(cfg, out_dir);
   metrics.observe(sim, t_start, false);
-  systems::field_output fields(cfg, out_dir, sim);
+  systems::field_output fields(cfg, out_dir, sim, ro.particles_csv);
   if (ro.restart.empty()) fields.write(sim, 0.0, false);
   // Stops: outputs, checkpoints, the end; a restarted run continues with the stops after its time.
   auto outputs = systems::output_stops(cfg);
@@ -178,8 +173,12 @@ int cmd_run(run_options ro, const common_options& o) {
     const double k = std::round(t / ro.checkpoint_every);
     return k >= 1 && std::abs(k * ro.checkpoint_every - t) <= 1e-9 * std::max(1.0, cfg.t_end);
   };
-  std::ofstream balance(out_dir + "/mass_balance.csv", ro.restart.empty() ? std::ios::trunc : std::ios::app);
-  if (ro.restart.empty()) balance << "time,total_mass,inflow_mass,outflow_mass,relative_drift\n";
+  // One row per frame; a restart into the same directory keeps the rows before its time and goes on.
+  const std::string balance_header = "time,total_mass,inflow_mass,outflow_mass,relative_drift";
+  const bool balance_kept = t_start > 0 && systems::keep_series_before(out_dir + "/mass_balance.csv",
+                                                                        balance_header, t_start);
+  std::ofstream balance(out_dir + "/mass_balance.csv", balance_kept ? std::ios::app : std::ios::trunc);
+  if (!balance_kept) balance << balance_header << "\n";
   auto log_balance = [&] {
     const double m = sim.total_mass();
     const auto [in, out] = sim.open_boundary_mass();
@@ -189,7 +188,7 @@ int cmd_run(run_options ro, const common_options& o) {
     balance << buf;
     balance.flush();
   };
-  if (ro.restart.empty()) log_balance();
+  log_balance();
   auto checkpoint = [&](const std::string& name) {
     sim.save_checkpoint(out_dir + "/" + name, mass0);
     sim.save_checkpoint(out_dir + "/checkpoint_latest.bin", mass0);
@@ -198,26 +197,18 @@ int cmd_run(run_options ro, const common_options& o) {
   const auto t0 = std::chrono::steady_clock::now();
   std::uint64_t particle_steps = 0;
   int exit_code = 0;
-  std::size_t output_index = 0;
-  // On a terminal, one line updated in place a few times a second; otherwise the per-output log lines.
-  const bool tty = !ro.quiet && isatty(fileno(stderr));
-  auto last_draw = t0;
-  bool drawn = false;
-  const std::uint64_t step0 = sim.world().clock().step;
-  if (tty)
-    sim.set_step_callback([&] {
-      const auto now = std::chrono::steady_clock::now();
-      if (std::chrono::duration<double>(now - last_draw).count() < 0.25) return;
-      last_draw = now;
-      const auto& c = sim.world().clock();
-      const double el = std::chrono::duration<double>(now - t0).count();
-      const double done = (c.time - t_start) / std::max(1e-300, cfg.t_end - t_start);
-      std::fprintf(stderr, "\r  t = %.4g / %.4g s  dt %.3g s  %zu particles  %.3g steps/s  ETA %.0f s   ", c.time,
-                   cfg.t_end, c.dt, sim.fluid_count(),
-                   el > 0 ? static_cast<double>(c.step - step0) / el : 0.0,
-                   done > 0 ? el * (1 - done) / done : 0.0);
-      drawn = true;
-    });
+  // Progress: an in-place line on a terminal, heartbeat lines otherwise, progress.json always.
+  systems::run_progress progress({out_dir, cfg.name, t_start, cfg.t_end, ro.progress_every, !ro.quiet,
+                                  isatty(fileno(stderr)) != 0, {}, {}},
+                                 sim.world().clock().step, sim.fluid_count());
+  sim.set_step_callback([&] {
+    const auto& c = sim.world().clock();
+    progress.after_step(c.time, c.dt, c.step, sim.fluid_count());
+  });
+  auto end_progress = [&](int status) {
+    const auto& c = sim.world().clock();
+    progress.finish(status, c.time, c.dt, c.step, sim.fluid_count());
+  };
   try {
     for (std::size_t k = 0; k < stops.size(); ++k) {
       if (stops[k] <= t_start + 1e-9 * std::max(1.0, cfg.t_end)) continue;
@@ -236,22 +227,14 @@ int cmd_run(run_options ro, const common_options& o) {
         break;
       }
       const bool last = k + 1 == stops.size();
-      if (drawn) {
-        std::fprintf(stderr, "\r%100s\r", "");
-        drawn = false;
-      }
+      progress.clear_line();
       if (is_output(stops[k])) {
-        ++output_index;
         metrics.observe(sim, stops[k], last);
         fields.write(sim, stops[k], last);
+        progress.frame_written(fields.frames().frame_at(stops[k]), stops[k]);
         log_balance();
-        if (ro.particles_csv) {
-          char name[64];
-          std::snprintf(name, sizeof name, "/particles_%04zu.csv", output_index);
-          write_particles_csv(sim, out_dir + name);
-        }
       }
-      if (is_checkpoint(stops[k]) && !last) {
+      if ((is_checkpoint(stops[k]) && !last) || (last && ro.checkpoint_every > 0)) {  // the end too: to extend
         char name[64];
         std::snprintf(name, sizeof name, "checkpoint_t%.6g.bin", stops[k]);
         checkpoint(name);
@@ -272,6 +255,12 @@ int cmd_run(run_options ro, const common_options& o) {
     } catch (const std::exception& ce) {
       spdlog::error("{}", ce.what());
     }
+  } catch (const engine::input_error&) {  // e.g. an output that cannot be written: exit 2 (main)
+    end_progress(2);
+    throw;
+  } catch (const std::exception&) {  // exit 1 (main)
+    end_progress(1);
+    throw;
   }
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (exit_code == 3) fields.write(sim, sim.world().clock().time, true);
@@ -295,6 +284,7 @@ int cmd_run(run_options ro, const common_options& o) {
                "balance error {:.3e}; outputs in {}",
                sim.world().clock().step, wall, wall > 0 ? static_cast<double>(particle_steps) / wall : 0.0, m, m_in,
                m_out, mass0 > 0 ? (m - (mass0 + m_in - m_out)) / mass0 : 0.0, out_dir);
+  end_progress(exit_code);  // last, so that "completed" means every output is written
   return exit_code;
 }
 
@@ -345,9 +335,13 @@ int main(int argc, char** argv) {
   run->add_option("case", ro.case_path, "path to case.toml (or give --restart)");
   run->add_option("--out", ro.out_dir, "output directory (default out/<case name>)");
   run->add_flag("--quiet", ro.quiet, "no progress lines or timing table");
-  run->add_flag("--particles-csv", ro.particles_csv, "write the fluid particles as particles_NNNN.csv at each output");
+  run->add_flag("--particles-csv", ro.particles_csv, "write the fluid particles as particles_NNNN.csv at each output ([output] columns, with x, y)");
   run->add_option("--checkpoint-every", ro.checkpoint_every, "write DIR/checkpoint_t<T>.bin every T s of simulated time");
+  run->add_option("--progress-every", ro.progress_every,
+                  "without a terminal, a progress line every S s of wall time; DIR/progress.json then too")
+      ->capture_default_str();
   run->add_option("--restart", ro.restart, "continue the run saved in this checkpoint");
+  run->add_option("--end", ro.end, "end time [s] (with --restart: continue the run to this later time)");
   run->add_option("--threads", o.threads, "worker threads (default: all hardware threads)");
   run->add_option("--backend", o.backend, "serial, openmp or tbb")->capture_default_str();
   run->add_option("--set", ro.sets, "override a case key: table.key=value (repeatable)");

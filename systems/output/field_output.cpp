@@ -1,32 +1,44 @@
 /// \file field_output.cpp
-/// VTU/PVD and raster output at the case's output times.
+/// VTU/PVD, particle CSV and raster output at the case's output times, numbered by frame.
 
 #include "systems/output/field_output.hpp"
 
+#include <algorithm>
 #include <cmath>
-#include <cstdio>
 
 #include "components/particle.hpp"
 #include "components/shallow_water.hpp"
 #include "engine/error.hpp"
+#include "systems/output/particle_csv.hpp"
 
 namespace swsph::systems {
 
 using namespace components;
 
-field_output::field_output(const case_config& c, std::string out_dir, simulation& sim)
-    : case_(c), dir_(std::move(out_dir)) {
-  // The free-surface elevation is derived (b + d); the simulation keeps a column for it that is filled here.
+const std::vector<std::string>& field_output::derived_column_names() {
+  static const std::vector<std::string> names{"area"};
+  return names;
+}
+
+field_output::field_output(const case_config& c, std::string out_dir, simulation& sim, bool particles_csv)
+    : case_(c), dir_(std::move(out_dir)), particles_csv_(particles_csv),
+      frames_(c, dir_, sim.world().clock().time) {
   auto& f = sim.world().set("fluid");
+  const auto& derived = derived_column_names();
   // Unknown output columns are a case-file error, reported before the run starts.
   for (const auto& col : case_.output.columns)
-    if (!f.has(col)) {
-      std::string known;
-      for (const auto& n : vtu_writable_columns(f)) known += (known.empty() ? "" : ", ") + n;
+    if (!f.has(col) && std::find(derived.begin(), derived.end(), col) == derived.end()) {
+      auto known = vtu_writable_columns(f);
+      known.insert(known.end(), derived.begin(), derived.end());
       throw engine::input_error(case_.path + ": key 'output.columns': unknown fluid column '" + col +
-                                "' (columns: " + known + ")");
+                                "' (columns: " + join_names(known) + ")");
     }
-  if (case_.output.vtu) pvd_ = std::make_unique<pvd_collection>(dir_ + "/fluid.pvd");
+  if (case_.output.vtu) {
+    pvd_ = std::make_unique<pvd_collection>(dir_ + "/fluid.pvd");
+    for (const auto& fr : frames_.frames())  // a restart into the same directory: the frames kept
+      for (const auto& file : fr.files)
+        if (file.rfind("fluid_", 0) == 0 && file.ends_with(".vtu")) pvd_->add(fr.time, file);
+  }
   if (case_.output.raster_cell > 0 && case_.dimension == 2)
     raster_ = std::make_unique<raster_accumulator>(
         raster_for_domain(case_.x_min, case_.x_max, case_.y_min, case_.y_max, case_.output.raster_cell),
@@ -47,27 +59,39 @@ void field_output::write(simulation& sim, double t, bool final) {
   if (raster_)
     raster_->sample(sim.scheduler().par(), f.get<position_x>(), f.get<position_y>(), f.get<smoothing_length>(),
                     f.get<mass>(), f.get<density>(), f.get<depth>(), f.get<velocity_x>(), f.get<velocity_y>());
-  if (!due(t, final)) return;
-  ++count_;
+  const bool fields = due(t, final);
+  if (!fields && !particles_csv_) return;
   {
     auto eta = f.column_data<real>("surface_elevation");
     auto b = f.get<bed_elevation>();
     auto d = f.get<depth>();
     for (std::size_t i = 0; i < f.size(); ++i) eta[i] = b[i] + d[i];
+    auto m = f.get<mass>();
+    auto rho = f.get<density>();
+    area_.resize(f.size());
+    for (std::size_t i = 0; i < f.size(); ++i) area_[i] = rho[i] > 0 ? m[i] / rho[i] : real(0);
   }
-  char name[64];
-  if (pvd_) {
-    std::snprintf(name, sizeof name, "fluid_%04zu.vtu", count_);
-    write_vtu(dir_ + "/" + name, f, case_.output.columns, t);
+  const std::vector<derived_column> derived{{"area", area_}};
+  const std::size_t k = frames_.frame_at(t);
+  auto file = [&](const char* stem, const char* ext) {
+    const auto name = output_frames::file_name(stem, k, ext);
+    frames_.add_file(t, name);
+    return name;
+  };
+  if (fields && pvd_) {
+    const auto name = file("fluid", "vtu");
+    write_vtu(dir_ + "/" + name, f, case_.output.columns, t, derived);
     pvd_->add(t, name);
   }
-  if (raster_) {
-    std::snprintf(name, sizeof name, "_%04zu.asc", count_);
-    raster_->write_asc(dir_ + "/depth" + name, raster_field::depth);
-    raster_->write_asc(dir_ + "/speed" + name, raster_field::speed);
+  if (particles_csv_) write_particles_csv(dir_ + "/" + file("particles", "csv"), f, case_.output.columns, derived);
+  if (fields && raster_) {
+    raster_->write_asc(dir_ + "/" + file("depth", "asc"), raster_field::depth);
+    raster_->write_asc(dir_ + "/" + file("speed", "asc"), raster_field::speed);
+    for (const char* name : {"max_depth.asc", "max_speed.asc"}) frames_.add_running_maximum(name);
     raster_->write_asc(dir_ + "/max_depth.asc", raster_field::max_depth);
     raster_->write_asc(dir_ + "/max_speed.asc", raster_field::max_speed);
   }
+  frames_.write();
 }
 
 }  // namespace swsph::systems

@@ -1,13 +1,22 @@
 #pragma once
 /// \file field_output.hpp
-/// The run's field output, driven by the case's [output] table: fluid_NNNN.vtu files listed in fluid.pvd
-/// (ParaView), virtual.vtu once (optional), and in 2-D ESRI ASCII rasters (depth_NNNN.asc, speed_NNNN.asc at
-/// each VTU time, max_depth.asc / max_speed.asc over every output so far, rewritten at each VTU time).
-/// Every file is written atomically (tmp + rename), so a killed run leaves only complete files.
+/// The run's field output, driven by the case's [output] table, one frame per output time numbered by
+/// output_frames (frame k = the k-th output time, 0 = t = 0): fluid_NNNN.vtu files listed in fluid.pvd
+/// (ParaView), virtual.vtu once (optional), in 2-D ESRI ASCII rasters (depth_NNNN.asc, speed_NNNN.asc at
+/// each VTU time, max_depth.asc / max_speed.asc over every output so far, rewritten at each VTU time), with
+/// `particles_csv` particles_NNNN.csv at every output (the same columns as the VTU), and outputs.json listing
+/// the frames with their times and files. Every file is written atomically (tmp + rename), so a killed run
+/// leaves only complete files. A restart into the same directory keeps the earlier frames (outputs.json and
+/// fluid.pvd list them) and continues the numbering.
+///
+/// Derived columns, computed at each output for the writers (name them in [output] columns): `area`, the
+/// particle's area V = m/ρ [m², m in 1-D] (so that d = m/(ρ_w V) can be rebuilt from a file).
 
 #include <memory>
 #include <string>
+#include <vector>
 
+#include "systems/output/output_frames.hpp"
 #include "systems/output/raster_output.hpp"
 #include "systems/output/vtu_writer.hpp"
 #include "systems/setup/case_file.hpp"
@@ -18,18 +27,28 @@ namespace swsph::systems {
 /// Writes the fields of one run.
 class field_output {
  public:
-  /// For case `c` into `out_dir`.
-  field_output(const case_config& c, std::string out_dir, simulation& sim);
-  /// Called at t = 0 and at every output stop (`final` at the last).
+  /// For case `c` into `out_dir`, from the simulation's time now (0, or a restart's time); with
+  /// `particles_csv` also particles_NNNN.csv at every output. Throws input_error naming output.columns for a
+  /// column the fluid set does not have.
+  field_output(const case_config& c, std::string out_dir, simulation& sim, bool particles_csv = false);
+  /// Called at t = 0 and at every output stop (`final` at the last); writes the files due at `t` as frame
+  /// frames().frame_at(t) and rewrites outputs.json.
   void write(simulation& sim, double t, bool final);
+  /// The frames and their files.
+  const output_frames& frames() const { return frames_; }
+
+  /// Names of the derived columns the writers get (see the file comment).
+  static const std::vector<std::string>& derived_column_names();
 
  private:
   bool due(double t, bool final) const;
   case_config case_;
   std::string dir_;
+  bool particles_csv_ = false;
+  output_frames frames_;
   std::unique_ptr<pvd_collection> pvd_;
   std::unique_ptr<raster_accumulator> raster_;
-  std::size_t count_ = 0;
+  std::vector<real> area_;  // the derived column `area`, filled at each output
 };
 
 }  // namespace swsph::systems

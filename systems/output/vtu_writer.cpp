@@ -15,6 +15,7 @@
 #include "components/shallow_water.hpp"
 #include "engine/error.hpp"
 #include "systems/output/atomic_file.hpp"
+#include "systems/output/column_access.hpp"
 
 namespace swsph::systems {
 
@@ -22,41 +23,6 @@ static_assert(std::endian::native == std::endian::little,
               "the VTU writer declares byte_order=\"LittleEndian\" and copies memory as is");
 
 namespace {
-
-/// The element types the writer knows, probed in this order.
-enum class column_kind { f64, f32, i32, u32, i64, u64, u8, mat2, unsupported };
-
-/// Read-only typed view of a column; throws engine::lookup_error if absent or of another type. The store
-/// has only a non-const runtime-named accessor; nothing is modified through it.
-template <class T>
-std::span<const T> column_view(const engine::particle_store& store, const std::string& name) {
-  return const_cast<engine::particle_store&>(store).column_data<T>(name);
-}
-
-/// Whether the existing column `name` holds elements of type T (the store has no public type query, so
-/// this asks for the typed column and reports a type mismatch as false).
-template <class T>
-bool column_is(const engine::particle_store& store, const std::string& name) {
-  try {
-    column_view<T>(store, name);
-    return true;
-  } catch (const engine::lookup_error&) {
-    return false;
-  }
-}
-
-/// Element type of the existing column `name`.
-column_kind kind_of(const engine::particle_store& store, const std::string& name) {
-  if (column_is<double>(store, name)) return column_kind::f64;
-  if (column_is<float>(store, name)) return column_kind::f32;
-  if (column_is<std::int32_t>(store, name)) return column_kind::i32;
-  if (column_is<std::uint32_t>(store, name)) return column_kind::u32;
-  if (column_is<std::int64_t>(store, name)) return column_kind::i64;
-  if (column_is<std::uint64_t>(store, name)) return column_kind::u64;
-  if (column_is<std::uint8_t>(store, name)) return column_kind::u8;
-  if (column_is<components::matrix2>(store, name)) return column_kind::mat2;
-  return column_kind::unsupported;
-}
 
 /// VTK type name of a scalar type.
 template <class T>
@@ -110,42 +76,13 @@ array_plan matrix_plan(const std::string& name, std::span<const components::matr
 
 /// Fills `out` with the PointData plan of the existing column `name`; false if its type is not writable.
 bool column_plan(const engine::particle_store& store, const std::string& name, array_plan& out) {
-  switch (kind_of(store, name)) {
-    case column_kind::f64:
-      out = scalar_plan(name, column_view<double>(store, name));
-      return true;
-    case column_kind::f32:
-      out = scalar_plan(name, column_view<float>(store, name));
-      return true;
-    case column_kind::i32:
-      out = scalar_plan(name, column_view<std::int32_t>(store, name));
-      return true;
-    case column_kind::u32:
-      out = scalar_plan(name, column_view<std::uint32_t>(store, name));
-      return true;
-    case column_kind::i64:
-      out = scalar_plan(name, column_view<std::int64_t>(store, name));
-      return true;
-    case column_kind::u64:
-      out = scalar_plan(name, column_view<std::uint64_t>(store, name));
-      return true;
-    case column_kind::u8:
-      out = scalar_plan(name, column_view<std::uint8_t>(store, name));
-      return true;
-    case column_kind::mat2:
-      out = matrix_plan(name, column_view<components::matrix2>(store, name));
-      return true;
-    case column_kind::unsupported:
-      return false;
-  }
-  return false;
-}
-
-/// "a, b, c", for error messages.
-std::string join(const std::vector<std::string>& names) {
-  std::string s;
-  for (const auto& c : names) s += (s.empty() ? "" : ", ") + c;
-  return s;
+  return visit_column(store, name, [&](auto v) {
+    using T = typename decltype(v)::element_type;
+    if constexpr (std::is_same_v<std::remove_const_t<T>, components::matrix2>)
+      out = matrix_plan(name, v);
+    else
+      out = scalar_plan(name, v);
+  });
 }
 
 /// Text safe inside a double-quoted XML attribute.
@@ -185,35 +122,40 @@ void data_array_xml(std::ostream& os, const array_plan& a, const char* indent, c
 }  // namespace
 
 std::vector<std::string> vtu_writable_columns(const engine::particle_store& store) {
-  std::vector<std::string> r;
-  for (const auto& c : store.column_names())
-    if (kind_of(store, c) != column_kind::unsupported) r.push_back(c);
-  return r;
+  return writable_columns(store);
 }
 
 void write_vtu(const std::string& path, const engine::particle_store& store,
-               const std::vector<std::string>& columns, double time) {
+               const std::vector<std::string>& columns, double time, std::span<const derived_column> derived) {
   const std::size_t n = store.size();
   const std::string px = std::string(components::position_x::label);
   const std::string py = std::string(components::position_y::label);
   if (!store.has(px))
     throw engine::input_error("write_vtu '" + path + "': set '" + store.name() + "' has no column '" + px +
-                              "' (columns: " + join(store.column_names()) + ")");
+                              "' (columns: " + join_names(store.column_names()) + ")");
 
   // PointData: the requested columns (each once), or every writable column.
   std::vector<array_plan> point_data;
   std::set<std::string> seen;
-  const std::vector<std::string> names = columns.empty() ? vtu_writable_columns(store) : columns;
+  const std::vector<std::string> names = columns.empty() ? writable_columns(store, derived) : columns;
   for (const auto& name : names) {
     if (!seen.insert(name).second) continue;
+    if (const auto* d = find_derived(derived, name)) {
+      if (d->values.size() != n)
+        throw std::invalid_argument("write_vtu: derived column '" + name + "' has " +
+                                    std::to_string(d->values.size()) + " values for " + std::to_string(n) +
+                                    " particles");
+      point_data.push_back(scalar_plan(name, d->values));
+      continue;
+    }
     if (!store.has(name))
       throw engine::input_error("write_vtu '" + path + "': set '" + store.name() + "' has no column '" +
-                                name + "' (columns: " + join(store.column_names()) + ")");
+                                name + "' (columns: " + join_names(store.column_names()) + ")");
     array_plan a;
     if (!column_plan(store, name, a))
       throw engine::input_error("write_vtu '" + path + "': column '" + name + "' of set '" + store.name() +
                                 "' has an element type the VTU writer cannot write (writable columns: " +
-                                join(vtu_writable_columns(store)) + ")");
+                                join_names(vtu_writable_columns(store)) + ")");
     point_data.push_back(std::move(a));
   }
 

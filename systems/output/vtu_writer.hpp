@@ -14,16 +14,20 @@
 #include <vector>
 
 #include "engine/particle_store.hpp"
+#include "systems/output/column_access.hpp"
 
 namespace swsph::systems {
 
 /// Writes `store` as a .vtu file at `path`: points (position_x, position_y, 0) in the build's real type,
 /// one vertex cell per particle, the `columns` as PointData (empty = every column the writer can write, see
-/// vtu_writable_columns) and a FieldData TimeValue = `time`. Throws engine::input_error naming the column
+/// vtu_writable_columns, then the derived columns) and a FieldData TimeValue = `time`. A name in `columns` is
+/// looked up among the `derived` columns first (values computed for output, one per particle), then in the
+/// store. Throws engine::input_error naming the column
 /// and the store's columns for an unknown column or one of a type the writer cannot write, naming the set
 /// if it has no position_x, and naming the file if it cannot be written or renamed.
 void write_vtu(const std::string& path, const engine::particle_store& store,
-               const std::vector<std::string>& columns, double time);
+               const std::vector<std::string>& columns, double time,
+               std::span<const derived_column> derived = {});
 
 /// The columns of `store` whose element type write_vtu can write, in registration order (what an empty
 /// column list writes).

@@ -16,6 +16,7 @@
 #include "components/shallow_water.hpp"
 #include "engine/error.hpp"
 #include "systems/analytic/dam_break_solutions.hpp"
+#include "systems/output/output_frames.hpp"
 #include "systems/setup/initial_particles.hpp"
 
 namespace swsph::systems {
@@ -129,10 +130,12 @@ void case_metrics::observe(simulation& sim, double t, bool final) {
 void case_metrics::probes(simulation& /*sim*/, double t) {
   for (const auto& p : case_.probes) {
     const std::string path = csv_path("probe_" + p.name + ".csv");
-    const bool fresh = !probes_started_;
+    const std::string header = "time,s,x,y,depth,surface,u,v";
+    // A restart into the same directory keeps the rows before its time (the first observation's).
+    const bool fresh = !probes_started_ && !(t > 0 && keep_series_before(path, header, t));
     std::ofstream csv(path, fresh ? std::ios::trunc : std::ios::app);
     if (!csv) throw engine::input_error("cannot write '" + path + "'");
-    if (fresh) csv << "time,s,x,y,depth,surface,u,v\n";
+    if (fresh) csv << header << "\n";
     const double len = std::hypot(p.x1 - p.x0, p.y1 - p.y0);
     for (int k = 0; k < p.points; ++k) {
       const double f = static_cast<double>(k) / (p.points - 1);

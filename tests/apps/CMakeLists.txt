@@ -55,3 +55,15 @@ add_test(NAME app_custom_pipeline COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:c
 add_test(NAME cli_gauges_across_restart COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:swsph>
          -DCASE=${SWSPH_CASES}/box_obstacle/case.toml -DOUT=${CMAKE_CURRENT_BINARY_DIR}/out_gauge_restart
          -P ${CMAKE_CURRENT_SOURCE_DIR}/check_gauge_restart.cmake)
+# Batch-run outputs (tests/apps/check_batch_outputs.py, standard-library Python): heartbeat lines and
+# progress.json read while a non-terminal run writes them, then interrupted; frame numbers and times across
+# every file kind, and a run extended with --restart --end identical to one made in one go.
+if(EXISTS /usr/bin/python3)
+  set(Python3_EXECUTABLE /usr/bin/python3)
+endif()
+find_package(Python3 3.8 REQUIRED COMPONENTS Interpreter)
+foreach(mode progress frames)
+  add_test(NAME cli_batch_${mode} COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_batch_outputs.py
+           ${mode} $<TARGET_FILE:swsph> ${SWSPH_CASES} ${CMAKE_CURRENT_BINARY_DIR}/out_batch_${mode})
+  set_tests_properties(cli_batch_${mode} PROPERTIES TIMEOUT 600)
+endforeach()

@@ -283,3 +283,20 @@ TEST_CASE("pvd_collection: valid after every add and lists every time step") {
   CHECK_THROWS_AS(bad.add(0.0, "a.vtu"), engine::input_error);
   CHECK(bad.entries().empty());
 }
+
+TEST_CASE("write_vtu: derived columns are written by name like store columns") {
+  // A column computed for output only (the particle area) reads back exactly, and an empty list includes it.
+  const scratch_dir dir("derived");
+  const auto s = make_store();
+  std::vector<real> area(s.size());
+  for (std::size_t i = 0; i < area.size(); ++i) area[i] = real(1) / 3 + static_cast<real>(i);
+  const std::vector<systems::derived_column> derived{{"area", area}};
+  systems::write_vtu((dir / "d.vtu").string(), s, {"depth", "area"}, 1.0, derived);
+  const vtu_file v(dir / "d.vtu");
+  CHECK(v.read<real>("area", real_vtk) == area);
+  systems::write_vtu((dir / "all.vtu").string(), s, {}, 1.0, derived);
+  CHECK(vtu_file(dir / "all.vtu").read<real>("area", real_vtk) == area);
+  std::vector<real> short_area(1, real(1));
+  const std::vector<systems::derived_column> bad{{"area", short_area}};
+  CHECK_THROWS_AS(systems::write_vtu((dir / "bad.vtu").string(), s, {"area"}, 1.0, bad), std::invalid_argument);
+}
