@@ -50,7 +50,9 @@
 ///                surface / velocity series written to gauges.csv at every output
 ///   [[probe]]    name, start = [x, y] (1-D: x), end, points (>= 2): a line of points written to
 ///                probe_<name>.csv (time, s, x, y, depth, surface, u, v) at every output
-///   [output]     vtu (true), vtu_times (default every output), columns (fluid columns to write; [] = all),
+///   [output]     vtu (true), vtu_times (default every output), columns (fluid columns of the VTU and particle
+///                CSV files, default particle_id, depth, surface_elevation, velocity_x, velocity_y, bed_elevation,
+///                smoothing_length, mass, density, area (m/ρ, computed for output); [] = all),
 ///                walls (false: also write the virtual particles once), raster_cell (m, 2-D; 0 = none:
 ///                depth/speed at each VTU time and max depth/speed over all outputs as ESRI .asc),
 ///                gauge_columns (fluid columns but depth, e.g. a plug-in's, sampled at every [[gauge]]: a column
@@ -178,8 +180,9 @@ struct gauge_config {
 struct output_config {
   bool vtu = true;                  ///< write fluid_NNNN.vtu + fluid.pvd
   std::vector<double> vtu_times;    ///< when (empty: every output stop)
+  /// Fluid columns of the VTU and particle CSV files (`area` = m/ρ is computed for output).
   std::vector<std::string> columns = {"particle_id", "depth", "surface_elevation", "velocity_x", "velocity_y",
-                                      "bed_elevation", "smoothing_length", "mass", "density"};  ///< fluid columns
+                                      "bed_elevation", "smoothing_length", "mass", "density", "area"};
   bool walls = false;               ///< also write virtual.vtu (once)
   double raster_cell = 0;           ///< 2-D: ESRI ASCII rasters with this cell (0: none)
   std::vector<std::string> gauge_columns;  ///< extra fluid columns sampled at every gauge

@@ -155,7 +155,7 @@ def check_frames_of(d, times, kinds):
         if vtu["TimeValue"][0] != t:
             fail(f"{d}: fluid_{k:04d}.vtu has TimeValue {vtu['TimeValue'][0]}, frame time {t}")
         header, rows = csv_table(os.path.join(d, "particles_%04d.csv" % k))
-        for col in ("x", "y", "particle_id", "depth", "density", "mass"):
+        for col in ("x", "y", "particle_id", "depth", "density", "mass", "area"):
             if col not in header:
                 fail(f"{d}: particles_{k:04d}.csv has no column {col} ({header})")
         points = vtu["Points"]

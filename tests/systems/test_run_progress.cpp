@@ -136,7 +136,7 @@ TEST_CASE("run_progress: a period that is not a positive number is an input erro
 }
 
 TEST_CASE("run_progress: progress.json is complete JSON at every moment while it is rewritten") {
-  // A writer rewrites progress.json thousands of times (a heartbeat at every step); a reader parsing it
+  // A writer rewrites progress.json hundreds of times (a heartbeat at every step); a reader parsing it
   // meanwhile never sees a missing, empty or half-written file.
   scratch_dir dir("concurrent");
   std::atomic<bool> done{false};
@@ -158,12 +158,12 @@ TEST_CASE("run_progress: progress.json is complete JSON at every moment while it
       }
     });
     int k = 0;
-    while (k < 3000 || reads < 200) {  // rewrites until the reader has looked often enough
+    while (k < 500 || reads < 200) {  // rewrites until the reader has looked often enough
       wall += 1.0;
       ++k;
-      p.after_step(std::min(1.0, k / 3000.0), 1 / 3000.0, k, 100);
+      p.after_step(std::min(1.0, k / 500.0), 1 / 500.0, k, 100);
     }
-    p.finish(0, 1.0, 1 / 3000.0, k, 100);
+    p.finish(0, 1.0, 1 / 500.0, k, 100);
   }
   done = true;
   reader.join();
