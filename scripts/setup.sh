@@ -5,7 +5,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 
 packages=(cmake ninja-build g++ libtbb-dev libeigen3-dev libspdlog-dev doctest-dev libcli11-dev
-          libtomlplusplus-dev python3-numpy python3-matplotlib)
+          libtomlplusplus-dev libboost-dev libgdal-dev python3-numpy python3-matplotlib)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

@@ -31,6 +31,9 @@ add_library(swsph_systems STATIC
   setup/case_reader/run_tables.cpp
   setup/case_reader/table_reader.cpp
   setup/case_reader/zone_tables.cpp
+  setup/geometry/clipping.cpp
+  setup/geometry/lattice.cpp
+  setup/geometry/polygon.cpp
   setup/initial_particles.cpp
   solver/simulation.cpp
   solver/solver_settings.cpp
@@ -39,4 +42,5 @@ add_library(swsph_systems STATIC
   timestep/cfl_timestep.cpp
   validation/case_metrics.cpp)
 target_link_libraries(swsph_systems PUBLIC swsph_engine Eigen3::Eigen tomlplusplus::tomlplusplus spdlog::spdlog)
+target_link_libraries(swsph_systems PRIVATE Boost::headers)
 add_subdirectory(plugins)

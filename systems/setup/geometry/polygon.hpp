@@ -1,0 +1,73 @@
+#pragma once
+/// \file polygon.hpp
+/// Plane geometry of the set-up (fluid regions, closed walls), on Boost.Geometry: points, simple polygons in any
+/// winding and circles, with the strict inside test, the signed area (> 0 counter-clockwise) and the checks a
+/// polygon from a case file must pass (at least three distinct points, not self-intersecting). Set-up code only:
+/// nothing here is used while stepping.
+
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace swsph::systems::geometry {
+
+/// A point of the plane [m].
+struct point {
+  double x = 0, y = 0;
+};
+
+/// An axis-aligned box.
+struct box {
+  double x_min = 0, x_max = 0, y_min = 0, y_max = 0;
+};
+
+/// Why a vertex list is not a simple polygon (empty: it is one). Names the first offending point or edges
+/// (1-based, as a user counts them): fewer than three points, a repeated consecutive point (or a last point
+/// equal to the first: a polygon is closed implicitly), edges that cross, touch or run back over each other
+/// (collinear points included).
+std::optional<std::string> polygon_defect(const std::vector<point>& vertices);
+
+/// A simple polygon (closed implicitly: the last vertex joins the first), in either winding.
+class polygon {
+ public:
+  /// Throws std::invalid_argument with polygon_defect's message when `vertices` is not a simple polygon.
+  explicit polygon(std::vector<point> vertices);
+  /// The vertices as given.
+  const std::vector<point>& vertices() const { return vertices_; }
+  /// Shoelace area, > 0 when the vertices run counter-clockwise.
+  double signed_area() const { return signed_area_; }
+  /// True when the vertices run counter-clockwise.
+  bool counter_clockwise() const { return signed_area_ > 0; }
+  /// Strictly inside (a point on an edge is not inside).
+  bool contains(point p) const;
+  /// Distance from p to the nearest edge.
+  double distance_to_boundary(point p) const;
+  /// True when every point of `other` is inside or on this polygon.
+  bool covers(const polygon& other) const;
+  /// Bounding box.
+  const box& bounds() const { return bounds_; }
+
+ private:
+  struct impl;
+  std::shared_ptr<const impl> impl_;  ///< the Boost.Geometry ring (immutable, shared by copies)
+  std::vector<point> vertices_;
+  double signed_area_ = 0;
+  box bounds_;
+};
+
+/// Shoelace signed area of a vertex list (> 0 counter-clockwise).
+double signed_area(const std::vector<point>& vertices);
+
+/// A circle (disc) of the plane.
+struct circle {
+  point centre;
+  double radius = 0;
+  /// Strictly inside (|p − c| < r).
+  bool contains(point p) const;
+  /// The inscribed regular polygon whose edges are at most `max_edge` long, counter-clockwise, first vertex at
+  /// angle `from` (radians); with `to` > `from` only the arc from `from` to `to` (open: both ends included).
+  std::vector<point> vertices(double max_edge, double from = 0, std::optional<double> to = std::nullopt) const;
+};
+
+}  // namespace swsph::systems::geometry
