@@ -29,11 +29,25 @@
 ///                for |x − centre| < width/2, in x); paraboloid: centre = [x, y], radius (a), height (z0)
 ///                (b = z0 r²/a²); file: file = "bed.csv" (columns x, y, elevation, manning, spacing; relative to
 ///                the case)
-///   [[fluid]]    x = [min, max], y = [min, max] (2-D), spacing (> 0), depth (>= 0) or surface (m, a number, or
-///                [left, right] in 1-D / [sw, se, nw, ne] in 2-D for a linear/bilinear surface), velocity = [u(, v)]
+///   [[fluid]]    a region, one of: a rectangle x = [min, max], y = [min, max] (2-D); polygon = [[x, y], ...]
+///                (2-D, >= 3 points, either winding, closed implicitly, not self-intersecting); a circle centre =
+///                [x, y], radius (2-D). spacing (> 0), depth (>= 0) or surface (m, a number, or for a rectangle
+///                [left, right] in 1-D / [sw, se, nw, ne] in 2-D for a linear/bilinear surface), velocity =
+///                [u(, v)], lattice (2-D: square | hexagonal; polygons and circles default to square, a rectangle
+///                without it keeps the fitted lattice N = floor(L/Δ) + 1 per axis). Lattice rule: points at
+///                (x0 + (i + ½)Δ, y0 + (j + ½)Δ) (hexagonal: rows Δ√3/2 apart, odd rows shifted Δ/2) for integer
+///                i, j from the domain's lower-left corner, strictly inside the region. Every region's points
+///                are clipped: outside the domain, on the solid side of a closed wall, or closer than Δ/4 to a
+///                wall (the set-up log counts each)
 ///   [[wall]]     1-D: x (m), normal (+1 or -1). 2-D: start = [x, y], end = [x, y], normal = [nx, ny] (into the
 ///                fluid), extend_start / extend_end (bool: one extra particle beyond that end, for corners with
-///                an interior angle <= 180 deg). Both: spacing (m, default half the first fluid spacing).
+///                an interior angle <= 180 deg); or polyline = [[x, y], ...] with closed (bool, false) and
+///                fluid_side = "left" | "right" (of the direction of travel; an open polyline needs it), or for
+///                a closed polyline fluid = "inside" | "outside" (or neither: inside when the polygon covers a
+///                whole fluid region, else outside, e.g. a building); or a circle centre = [x, y], radius,
+///                optional arc = [from, to] (degrees, counter-clockwise from +x; an arc is open), fluid =
+///                "inside" | "outside" (as for a closed polyline; an arc needs it). Closed polylines must not
+///                intersect themselves. Both: spacing (m, default half the first fluid spacing).
 ///   [[open_boundary]] (2-D) kind = inflow | outflow; start = [x, y], end = [x, y], normal = [nx, ny] (unit,
 ///                into the domain, perpendicular to the segment); spacing (buffer Δ_k, default fluid[0].spacing);
 ///                min_distance (δ_min, default spacing/2); condition, constant or a time series: depth (m),
@@ -76,12 +90,18 @@
 #include <vector>
 
 #include "engine/system_registry.hpp"
+#include "systems/setup/geometry/polygon.hpp"
 
 namespace swsph::systems {
 
-/// A rectangular block of fluid on the generator lattice (scheme.md §4).
+/// A fluid region: a rectangle (by default on the fitted generator lattice of scheme.md §4), a polygon or a
+/// circle (on the lattice rule of systems/setup/geometry/lattice.hpp), clipped against the domain and the walls.
 struct fluid_block {
-  double x_min = 0, x_max = 0, y_min = 0, y_max = 0;  ///< extent [m]
+  std::string shape = "rectangle";                    ///< rectangle | polygon | circle
+  double x_min = 0, x_max = 0, y_min = 0, y_max = 0;  ///< rectangle extent; polygon and circle: bounding box [m]
+  std::vector<geometry::point> polygon;               ///< polygon: vertices (either winding)
+  geometry::circle circle;                            ///< circle: centre and radius
+  std::string lattice;                                ///< "" (rectangle: fitted lattice) | square | hexagonal
   double spacing = 0;                                 ///< requested spacing Δ [m]
   std::optional<double> depth;                        ///< depth [m], or
   std::vector<double> surface;                        ///< η: one value, [left, right] (1-D) or [sw, se, nw, ne]
@@ -94,6 +114,13 @@ struct wall_segment {
   double nx = 0, ny = 0;                  ///< unit normal into the fluid
   double spacing = 0;                     ///< requested spacing Δv
   bool extend_start = false, extend_end = false;  ///< corner markers
+};
+
+/// A closed wall polygon and the side its fluid is on (the fluid regions are clipped against it).
+struct wall_outline {
+  std::vector<geometry::point> vertices;  ///< the polygon (either winding)
+  bool fluid_inside = true;               ///< a tank (fluid inside) or an obstacle (fluid outside)
+  std::string key;                        ///< the table it came from, e.g. "wall[2]" (messages, the set-up log)
 };
 
 /// The bed definition.
@@ -226,6 +253,7 @@ struct case_config {
   std::optional<bed_config> bed;        ///< bed particles (none: flat frictionless bed at 0)
   std::vector<fluid_block> fluid;       ///< fluid blocks
   std::vector<wall_segment> walls;      ///< walls
+  std::vector<wall_outline> wall_outlines;  ///< the closed wall polygons (walls holds their segments too)
   reference_config reference;           ///< reference for metrics
   splitting_config splitting;           ///< particle splitting
   merging_config merging;               ///< particle merging

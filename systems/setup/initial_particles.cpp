@@ -6,12 +6,15 @@
 #include <cmath>
 #include <fstream>
 #include <numbers>
+#include <spdlog/spdlog.h>
 #include <sstream>
 
 #include "components/open_boundary.hpp"
 #include "components/particle.hpp"
 #include "components/shallow_water.hpp"
 #include "engine/error.hpp"
+#include "systems/setup/geometry/clipping.hpp"
+#include "systems/setup/geometry/lattice.hpp"
 
 namespace swsph::systems {
 
@@ -47,6 +50,57 @@ struct lattice {
 };
 }  // namespace
 
+namespace {
+/// The points of one fluid region with their smoothing length and area: the fitted lattice of a rectangle
+/// without `lattice`, else the lattice rule from the domain's lower-left corner, clipped in 2-D against the
+/// domain, the closed wall polygons and a quarter spacing around every wall.
+struct region_points {
+  std::vector<geometry::point> pts;
+  double h = 0, area = 0;
+  geometry::clip_counts counts;
+};
+
+region_points fluid_region_points(const case_config& c, const fluid_block& b) {
+  const bool two_d = c.dimension == 2;
+  region_points r;
+  std::vector<geometry::point> raw;
+  if (b.lattice.empty()) {
+    const lattice lat(b.x_min, b.x_max, b.y_min, b.y_max, b.spacing, two_d);
+    r.h = lat.h(c.h_over_dx);
+    r.area = lat.area();
+    raw.reserve(lat.nx * lat.ny);
+    lat.for_each([&](std::size_t, double px, double py) { raw.push_back({px, two_d ? py : 0.0}); });
+  } else {
+    const geometry::lattice_rule rule{*geometry::parse_lattice_kind(b.lattice), b.spacing, {c.x_min, c.y_min}};
+    r.area = rule.cell_area();
+    r.h = c.h_over_dx * std::sqrt(r.area);
+    const geometry::box bounds{b.x_min, b.x_max, b.y_min, b.y_max};
+    if (b.shape == "polygon") {
+      const geometry::polygon poly(b.polygon);
+      raw = rule.points(bounds, [&](geometry::point p) { return poly.contains(p); });
+    } else if (b.shape == "circle") {
+      raw = rule.points(bounds, [&](geometry::point p) { return b.circle.contains(p); });
+    } else {
+      raw = rule.points(bounds, [&](geometry::point p) {
+        return p.x > b.x_min && p.x < b.x_max && p.y > b.y_min && p.y < b.y_max;
+      });
+    }
+  }
+  if (!two_d) {
+    r.pts = std::move(raw);
+    r.counts.generated = r.counts.kept = r.pts.size();
+    return r;
+  }
+  std::vector<geometry::wall_polygon> outlines;
+  for (const auto& w : c.wall_outlines) outlines.push_back({geometry::polygon(w.vertices), w.fluid_inside});
+  std::vector<geometry::wall_piece> pieces;
+  for (const auto& w : c.walls) pieces.push_back({{w.x0, w.y0}, {w.x1, w.y1}});
+  r.pts = geometry::clip_points(raw, {c.x_min, c.x_max, c.y_min, c.y_max}, outlines, pieces, 0.25 * b.spacing,
+                                r.counts);
+  return r;
+}
+}  // namespace
+
 void generate_fluid(const case_config& c, engine::particle_store& fluid,
                     std::vector<std::pair<bool, double>>* surface_or_depth) {
   fluid.add<position_x>();
@@ -58,41 +112,46 @@ void generate_fluid(const case_config& c, engine::particle_store& fluid,
   fluid.add<smoothing_length>();
   fluid.add<reference_smoothing_length>();
   fluid.add<area>();
-  for (const auto& b : c.fluid) {
-    const bool two_d = c.dimension == 2;
-    const lattice lat(b.x_min, b.x_max, b.y_min, b.y_max, b.spacing, two_d);
-    const double h = lat.h(c.h_over_dx);
-    const std::size_t first = fluid.append(lat.nx * lat.ny);
+  const bool two_d = c.dimension == 2;
+  for (std::size_t n = 0; n < c.fluid.size(); ++n) {
+    const auto& b = c.fluid[n];
+    const auto r = fluid_region_points(c, b);
+    if (surface_or_depth)
+      spdlog::info("fluid[{}] ({}, {} lattice, spacing {}): {}", n, b.shape, b.lattice.empty() ? "fitted" : b.lattice,
+                   b.spacing, r.counts.describe());
+    if (r.pts.empty())
+      throw engine::input_error(c.path + ": fluid[" + std::to_string(n) + "] holds no particle after clipping (" +
+                                r.counts.describe() + ")");
+    const std::size_t first = fluid.append(r.pts.size());
     auto x = fluid.get<position_x>(), y = fluid.get<position_y>();
     auto u = fluid.get<velocity_x>(), v = fluid.get<velocity_y>();
     auto hu = fluid.get<half_velocity_x>(), hv = fluid.get<half_velocity_y>();
     auto hh = fluid.get<smoothing_length>(), h0 = fluid.get<reference_smoothing_length>();
     auto A = fluid.get<area>();
-    lat.for_each([&](std::size_t m, double px, double py) {
-        const std::size_t k = first + m;
-        if (!two_d) py = 0;
-        x[k] = static_cast<real>(px);
-        y[k] = static_cast<real>(py);
-        u[k] = hu[k] = static_cast<real>(b.u);
-        v[k] = hv[k] = static_cast<real>(b.v);
-        hh[k] = h0[k] = static_cast<real>(h);
-        A[k] = static_cast<real>(lat.area());
-        if (surface_or_depth) {
-          if (b.depth) {
-            surface_or_depth->emplace_back(false, *b.depth);
-          } else if (b.surface.size() == 1) {
-            surface_or_depth->emplace_back(true, b.surface[0]);
-          } else {
-            // Linear (1-D) or bilinear (2-D, SW SE NW NE) in the block's local coordinates.
-            const double s = (px - b.x_min) / (b.x_max - b.x_min);
-            const double t = two_d ? (py - b.y_min) / (b.y_max - b.y_min) : 0.0;
-            const auto& e = b.surface;
-            const double eta = two_d ? (1 - t) * ((1 - s) * e[0] + s * e[1]) + t * ((1 - s) * e[2] + s * e[3])
-                                     : (1 - s) * e[0] + s * e[1];
-            surface_or_depth->emplace_back(true, eta);
-          }
-        }
-      });
+    for (std::size_t m = 0; m < r.pts.size(); ++m) {
+      const std::size_t k = first + m;
+      const double px = r.pts[m].x, py = two_d ? r.pts[m].y : 0.0;
+      x[k] = static_cast<real>(px);
+      y[k] = static_cast<real>(py);
+      u[k] = hu[k] = static_cast<real>(b.u);
+      v[k] = hv[k] = static_cast<real>(b.v);
+      hh[k] = h0[k] = static_cast<real>(r.h);
+      A[k] = static_cast<real>(r.area);
+      if (!surface_or_depth) continue;
+      if (b.depth) {
+        surface_or_depth->emplace_back(false, *b.depth);
+      } else if (b.surface.size() == 1) {
+        surface_or_depth->emplace_back(true, b.surface[0]);
+      } else {
+        // Linear (1-D) or bilinear (2-D, SW SE NW NE) in the block's local coordinates.
+        const double s = (px - b.x_min) / (b.x_max - b.x_min);
+        const double t = two_d ? (py - b.y_min) / (b.y_max - b.y_min) : 0.0;
+        const auto& e = b.surface;
+        const double eta = two_d ? (1 - t) * ((1 - s) * e[0] + s * e[1]) + t * ((1 - s) * e[2] + s * e[3])
+                                 : (1 - s) * e[0] + s * e[1];
+        surface_or_depth->emplace_back(true, eta);
+      }
+    }
   }
 }
 

@@ -1,9 +1,12 @@
 #pragma once
 /// \file initial_particles.hpp
 /// Particle generators of the pre-processor (scheme.md §4):
-///  - fluid blocks on the lattice N = floor(L/Δ) + 1 per axis, actual spacing L/N, particles at cell centres,
-///    h = c_h·(Δx + Δy)/2 (c_h·Δx in 1-D), area Δx·Δy (Δx in 1-D); this reproduces the seed's counts (DBDB:
-///    54 × 81 = 4374 at 0.015 m);
+///  - fluid rectangles without `lattice` on the fitted lattice N = floor(L/Δ) + 1 per axis, actual spacing L/N,
+///    particles at cell centres, h = c_h·(Δx + Δy)/2 (c_h·Δx in 1-D), area Δx·Δy (Δx in 1-D); this reproduces
+///    the seed's counts (DBDB: 54 × 81 = 4374 at 0.015 m); polygons, circles and rectangles with `lattice` on
+///    the lattice rule of geometry/lattice.hpp from the domain's lower-left corner, area Δ² (square) or Δ²√3/2
+///    (hexagonal), h = c_h·√area; in 2-D every region's points are clipped (geometry/clipping.hpp) against the
+///    domain, the closed wall outlines and a quarter spacing around every wall, and the counts are logged;
 ///  - bed particles on their own lattice over the bed extent (nodes at cell centres), h_b = c_b·Δ_b,
 ///    V_b = Δx_b Δy_b, elevation from the profile, or read from a CSV file;
 ///  - walls: N = floor(ℓ/Δv) + 1 intervals, particles at both ends and between, plus one beyond each end with
@@ -20,8 +23,9 @@ namespace swsph::systems {
 /// Particles along one axis for length `length` and requested spacing `spacing` (scheme.md §4).
 std::size_t lattice_count(double length, double spacing);
 
-/// Appends the fluid blocks' particles to `fluid`: position, velocity (both u and û), h, h0, area. For each
-/// particle, `surface_or_depth[k]` receives (is_surface, value) in append order.
+/// Appends the fluid regions' particles to `fluid`: position, velocity (both u and û), h, h0, area. For each
+/// particle, `surface_or_depth[k]` receives (is_surface, value) in append order; with it, each region's lattice
+/// and clipping counts are logged. Throws input_error for a region left without particles.
 void generate_fluid(const case_config& c, engine::particle_store& fluid,
                     std::vector<std::pair<bool, double>>* surface_or_depth = nullptr);
 

@@ -1,45 +1,71 @@
 /// \file fluid_wall_tables.cpp
-/// The [[fluid]] blocks and the [[wall]] tables (straight segments and polylines).
+/// The [[fluid]] regions (rectangles, polygons, circles) and the [[wall]] tables (straight segments, polylines,
+/// circles and arcs; closed ones also kept as outlines the fluid regions are clipped against).
 
 #include "systems/setup/case_reader/tables.hpp"
+
+#include <numbers>
+
+#include "systems/setup/geometry/lattice.hpp"
 
 namespace swsph::systems::case_reader {
 
 namespace {
 
-/// A polyline wall: points = [[x, y], ...], fluid_side = "left" | "right" (of the direction of travel),
-/// closed (bool), spacing, extend_start / extend_end (open ends). Each segment gets its normal towards the
-/// fluid; at every interior vertex whose corner is concave seen from the fluid (interior angle <= 180 deg,
-/// i.e. the next segment turns towards the fluid) both segments get one extra particle beyond the vertex
-/// (scheme.md §4 corner markers).
-void read_polyline(table_reader& t, const toml::table& tab, case_config& c) {
-  t.mark("polyline");
-  auto* arr = tab.get("polyline")->as_array();
-  if (!arr || arr->size() < 2) t.fail("polyline", "an array of at least two [x, y] points");
-  std::vector<std::pair<double, double>> pts;
+/// A list of points [[x, y], ...] of at least `min` points (the messages name `k`).
+std::vector<geometry::point> read_points(table_reader& t, const toml::table& tab, const std::string& k,
+                                         std::size_t min) {
+  t.mark(k);
+  auto* arr = tab.get(k)->as_array();
+  if (!arr || arr->size() < min) t.fail(k, "an array of at least " + std::string(min == 2 ? "two" : "three") + " [x, y] points");
+  std::vector<geometry::point> pts;
   for (const auto& e : *arr) {
     auto* p = e.as_array();
     auto x = p && p->size() == 2 ? (*p)[0].value<double>() : std::nullopt;
     auto y = p && p->size() == 2 ? (*p)[1].value<double>() : std::nullopt;
-    if (!x || !y || !std::isfinite(*x) || !std::isfinite(*y)) t.fail("polyline", "an array of [x, y] points");
-    pts.emplace_back(*x, *y);
+    if (!x || !y || !std::isfinite(*x) || !std::isfinite(*y)) t.fail(k, "an array of [x, y] points");
+    pts.push_back({*x, *y});
   }
-  const std::string side = t.text("fluid_side").value_or("");
-  if (side != "left" && side != "right") t.fail("fluid_side", "\"left\" or \"right\" of the direction of travel");
-  const bool closed = read_bool(t, tab, "closed", false);
-  const double spacing = t.positive("spacing", 0.5 * c.fluid.front().spacing);
-  const bool ext_start = read_bool(t, tab, "extend_start", false);
-  const bool ext_end = read_bool(t, tab, "extend_end", false);
-  t.finish();
-  if (closed && pts.size() < 3) t.fail("polyline", "at least three points for a closed polyline");
+  return pts;
+}
+
+/// "inside" | "outside" from the key `fluid` (std::nullopt when absent).
+std::optional<bool> read_fluid_inside(table_reader& t) {
+  auto f = t.text("fluid");
+  if (!f) return std::nullopt;
+  if (*f != "inside" && *f != "outside") t.fail("fluid", "\"inside\" or \"outside\" (the side of the wall the fluid is on)");
+  return *f == "inside";
+}
+
+/// The polygon of a fluid region, for the fluid-side rule of closed walls.
+geometry::polygon region_polygon(const fluid_block& f) {
+  if (f.shape == "polygon") return geometry::polygon(f.polygon);
+  if (f.shape == "circle") return geometry::polygon(f.circle.vertices(f.circle.radius * 0.05));
+  return geometry::polygon({{f.x_min, f.y_min}, {f.x_max, f.y_min}, {f.x_max, f.y_max}, {f.x_min, f.y_max}});
+}
+
+/// The fluid side of a closed wall polygon that names none: inside when it covers a whole fluid region (a tank),
+/// outside otherwise (a building or any obstacle standing in the water).
+bool fluid_inside_from_geometry(const geometry::polygon& wall, const case_config& c) {
+  for (const auto& f : c.fluid)
+    if (wall.covers(region_polygon(f))) return true;
+  return false;
+}
+
+/// Appends the segments of a wall path (closed or open) with normals towards the fluid, on the left of the
+/// direction of travel when `left`. At every interior vertex whose corner is concave seen from the fluid
+/// (interior angle <= 180 deg, i.e. the next segment turns towards the fluid) both segments get one extra
+/// particle beyond the vertex (scheme.md §4 corner markers).
+void add_wall_path(table_reader& t, const std::string& key, const std::vector<geometry::point>& pts, bool closed,
+                   bool left, double spacing, bool ext_start, bool ext_end, case_config& c) {
   const std::size_t nseg = closed ? pts.size() : pts.size() - 1;
-  const double sgn = side == "left" ? 1.0 : -1.0;
+  const double sgn = left ? 1.0 : -1.0;
   std::vector<wall_segment> segs;
   for (std::size_t k = 0; k < nseg; ++k) {
     const auto [x0, y0] = pts[k];
     const auto [x1, y1] = pts[(k + 1) % pts.size()];
     const double len = std::hypot(x1 - x0, y1 - y0);
-    if (!(len > 0)) t.fail("polyline", "distinct consecutive points (point " + std::to_string(k + 1) + " repeats)");
+    if (!(len > 0)) t.fail(key, "distinct consecutive points (point " + std::to_string(k + 1) + " repeats)");
     wall_segment s;
     s.x0 = x0;
     s.y0 = y0;
@@ -68,6 +94,66 @@ void read_polyline(table_reader& t, const toml::table& tab, case_config& c) {
   for (auto& s : segs) c.walls.push_back(s);
 }
 
+/// A polyline wall: polyline = [[x, y], ...], closed (bool), fluid_side = "left" | "right" (of the direction of
+/// travel), or for a closed one fluid = "inside" | "outside" or neither (worked out from the geometry);
+/// spacing, extend_start / extend_end (open ends).
+void read_polyline(table_reader& t, const toml::table& tab, const std::string& key, case_config& c) {
+  const auto pts = read_points(t, tab, "polyline", 2);
+  const auto side = t.text("fluid_side");
+  const bool closed = read_bool(t, tab, "closed", false);
+  const auto inside = read_fluid_inside(t);
+  if (side && *side != "left" && *side != "right")
+    t.fail("fluid_side", "\"left\" or \"right\" of the direction of travel");
+  if (side && inside) t.fail("fluid", "either fluid_side or fluid, not both");
+  if (!closed && inside) t.fail("fluid", "nothing for an open polyline (it has no inside): use fluid_side");
+  if (!closed && !side) t.fail("fluid_side", "\"left\" or \"right\" of the direction of travel");
+  const double spacing = t.positive("spacing", 0.5 * c.fluid.front().spacing);
+  const bool ext_start = read_bool(t, tab, "extend_start", false);
+  const bool ext_end = read_bool(t, tab, "extend_end", false);
+  t.finish();
+  if (closed && pts.size() < 3) t.fail("polyline", "at least three points for a closed polyline");
+  if (!closed) {
+    add_wall_path(t, "polyline", pts, false, *side == "left", spacing, ext_start, ext_end, c);
+    return;
+  }
+  for (std::size_t k = 0; k + 1 < pts.size(); ++k)
+    if (pts[k].x == pts[k + 1].x && pts[k].y == pts[k + 1].y)
+      t.fail("polyline", "distinct consecutive points (point " + std::to_string(k + 1) + " repeats)");
+  if (auto d = geometry::polygon_defect(pts)) t.fail("polyline", *d);
+  const geometry::polygon shape(pts);
+  // The fluid side: given as left/right (depends on the winding), as inside/outside, or from the geometry.
+  const bool fluid_inside = side ? ((*side == "left") == shape.counter_clockwise())
+                                 : inside.value_or(fluid_inside_from_geometry(shape, c));
+  add_wall_path(t, "polyline", pts, true, fluid_inside == shape.counter_clockwise(), spacing, false, false, c);
+  c.wall_outlines.push_back({pts, fluid_inside, key});
+}
+
+/// A circle or arc wall: centre = [x, y], radius, arc = [from, to] (degrees, open), fluid = inside | outside
+/// (a full circle may leave it to the geometry), spacing: the inscribed polygon with chords <= spacing.
+void read_circle_wall(table_reader& t, const std::string& key, case_config& c) {
+  geometry::circle circ;
+  std::tie(circ.centre.x, circ.centre.y) = read_point(t, "centre");
+  circ.radius = t.positive("radius");
+  const auto arc = t.range("arc");
+  const auto inside = read_fluid_inside(t);
+  const double spacing = t.positive("spacing", 0.5 * c.fluid.front().spacing);
+  t.finish();
+  if (arc && !inside) t.fail("fluid", "\"inside\" or \"outside\" (an arc has no inside to work it out from)");
+  if (arc && arc->second - arc->first > 360) t.fail("arc", "an arc of at most 360 degrees");
+  if (spacing >= circ.radius) t.fail("spacing", "a spacing below the radius");
+  constexpr double deg = std::numbers::pi / 180;
+  const auto pts = arc ? circ.vertices(spacing, arc->first * deg, arc->second * deg) : circ.vertices(spacing);
+  if (arc) {
+    // Counter-clockwise points: the centre is on the left.
+    add_wall_path(t, "centre", pts, false, *inside, spacing, false, false, c);
+    return;
+  }
+  const geometry::polygon shape(pts);
+  const bool fluid_inside = inside.value_or(fluid_inside_from_geometry(shape, c));
+  add_wall_path(t, "centre", pts, true, fluid_inside, spacing, false, false, c);
+  c.wall_outlines.push_back({pts, fluid_inside, key});
+}
+
 }  // namespace
 
 void read_fluid_tables(const std::string& path, const toml::array& arr, case_config& c) {
@@ -76,15 +162,39 @@ void read_fluid_tables(const std::string& path, const toml::array& arr, case_con
     const auto& tab = *arr[b].as_table();
     table_reader t(path, "fluid[" + std::to_string(b) + "]", tab);
     fluid_block f;
-    auto x = t.range("x");
-    if (!x) t.fail("x", "an array [min, max] (the key is missing)");
-    std::tie(f.x_min, f.x_max) = *x;
-    if (two_d) {
-      auto y = t.range("y");
-      if (!y) t.fail("y", "an array [min, max] (the key is missing; dimension = 2)");
-      std::tie(f.y_min, f.y_max) = *y;
-    } else if (t.has("y")) {
-      t.fail("y", "nothing in a 1-D case");
+    if (two_d && tab.contains("polygon")) {
+      f.shape = "polygon";
+      f.polygon = read_points(t, tab, "polygon", 3);
+      if (auto d = geometry::polygon_defect(f.polygon)) t.fail("polygon", *d);
+      const auto bb = geometry::polygon(f.polygon).bounds();
+      std::tie(f.x_min, f.x_max, f.y_min, f.y_max) = std::tuple{bb.x_min, bb.x_max, bb.y_min, bb.y_max};
+    } else if (two_d && (tab.contains("centre") || tab.contains("radius"))) {
+      f.shape = "circle";
+      std::tie(f.circle.centre.x, f.circle.centre.y) = read_point(t, "centre");
+      f.circle.radius = t.positive("radius");
+      const auto& [cx, cy] = f.circle.centre;
+      const double r = f.circle.radius;
+      std::tie(f.x_min, f.x_max, f.y_min, f.y_max) = std::tuple{cx - r, cx + r, cy - r, cy + r};
+    } else {
+      auto x = t.range("x");
+      if (!x) t.fail("x", "an array [min, max] (the key is missing)");
+      std::tie(f.x_min, f.x_max) = *x;
+      if (two_d) {
+        auto y = t.range("y");
+        if (!y) t.fail("y", "an array [min, max] (the key is missing; dimension = 2)");
+        std::tie(f.y_min, f.y_max) = *y;
+      } else if (t.has("y")) {
+        t.fail("y", "nothing in a 1-D case");
+      }
+    }
+    if (f.shape != "rectangle" && (t.has("x") || t.has("y")))
+      t.fail(t.has("x") ? "x" : "y", "nothing for a " + f.shape + " region (its extent is the " + f.shape + ")");
+    if (auto lat = t.text("lattice")) {
+      if (!two_d) t.fail("lattice", "nothing in a 1-D case");
+      if (!geometry::parse_lattice_kind(*lat)) t.fail("lattice", "\"square\" or \"hexagonal\", got '" + *lat + "'");
+      f.lattice = *lat;
+    } else if (f.shape != "rectangle") {
+      f.lattice = "square";
     }
     f.spacing = t.positive("spacing");
     f.depth = t.number("depth", "a depth in m (>= 0)");
@@ -92,6 +202,8 @@ void read_fluid_tables(const std::string& path, const toml::array& arr, case_con
     if (f.depth && !f.surface.empty()) t.fail("depth", "either depth or surface, not both");
     if (!f.depth && f.surface.empty()) t.fail("depth", "a depth (or a surface elevation) (both keys are missing)");
     if (f.depth && *f.depth < 0) t.fail("depth", "a depth >= 0, got " + table_reader::fmt(*f.depth));
+    if (f.surface.size() > 1 && f.shape != "rectangle")
+      t.fail("surface", "one surface elevation for a " + f.shape + " region (corner values need a rectangle)");
     if (auto vel = t.numbers("velocity", static_cast<std::size_t>(c.dimension))) {
       f.u = (*vel)[0];
       f.v = two_d ? (*vel)[1] : 0.0;
@@ -109,9 +221,14 @@ void read_wall_tables(const std::string& path, const toml::array& arr, case_conf
   const bool two_d = c.dimension == 2;
   for (std::size_t w = 0; w < arr.size(); ++w) {
     const auto& tab = *arr[w].as_table();
-    table_reader t(path, "wall[" + std::to_string(w) + "]", tab);
+    const std::string key = "wall[" + std::to_string(w) + "]";
+    table_reader t(path, key, tab);
     if (two_d && tab.contains("polyline")) {
-      read_polyline(t, tab, c);
+      read_polyline(t, tab, key, c);
+      continue;
+    }
+    if (two_d && (tab.contains("centre") || tab.contains("radius"))) {
+      read_circle_wall(t, key, c);
       continue;
     }
     wall_segment s;
