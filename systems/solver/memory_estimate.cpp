@@ -149,7 +149,7 @@ void check_memory(const case_config& c, double limit, const std::string& limit_n
     std::snprintf(count, sizeof count, "%.3g", e.parts[k].count);
     parts += (k ? "; " : "") + e.parts[k].what + ": " + format_bytes(e.parts[k].bytes) + " (" + count + ")";
   }
-  throw engine::input_error(c.path + ": key '" + e.parts.front().key + "': the case needs at least " +
+  throw engine::input_error(c.path + ": key '" + e.parts.front().key + "': the case needs about " +
                             format_bytes(total) + " of memory at its start (" + parts + "), more than the " +
                             format_bytes(limit) + " of " + limit_name +
                             " (coarsen the spacing, or set swsph run --max-memory)");

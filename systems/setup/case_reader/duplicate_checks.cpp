@@ -60,11 +60,13 @@ void check_duplicates(const std::string& path, const case_config& c) {
                         std::to_string(r->first) + "] (its buffer particles would be made twice)");
     }
   }
-  // Fluid blocks: sorted by x_min, each is compared with the blocks that start before it ends along x.
+  // Rectangular fluid regions: sorted by x_min, each is compared with the blocks that start before it ends
+  // along x. (Polygons and circles are compared by their shapes nowhere yet: only their boxes are known here.)
   const bool two_d = c.dimension == 2;
   const auto& f = c.fluid;
-  std::vector<std::size_t> order(f.size());
-  std::iota(order.begin(), order.end(), std::size_t(0));
+  std::vector<std::size_t> order;
+  for (std::size_t k = 0; k < f.size(); ++k)
+    if (f[k].shape == "rectangle") order.push_back(k);
   std::sort(order.begin(), order.end(), [&](auto a, auto b) { return f[a].x_min < f[b].x_min; });
   for (std::size_t k = 0; k < order.size(); ++k) {
     const auto& a = f[order[k]];
