@@ -41,7 +41,7 @@ TEST_CASE("the estimate is close to the memory a simulation holds after set-up")
 TEST_CASE("an oversized case is refused naming its key") {
   auto cfg = systems::load_case(dbdb, {"output.raster_cell=1e-6"});
   CHECK_THROWS_WITH_AS(systems::check_memory(cfg, 64e9, "physical memory"),
-                       doctest::Contains("key 'output.raster_cell': the case needs at least"), engine::input_error);
+                       doctest::Contains("key 'output.raster_cell': the case needs about"), engine::input_error);
   cfg = systems::load_case(dbdb);
   CHECK_THROWS_WITH_AS(systems::check_memory(cfg, 1e6, "--max-memory"),
                        doctest::Contains("dbdb/case.toml: key 'fluid[0].spacing'"), engine::input_error);
