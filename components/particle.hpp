@@ -31,6 +31,17 @@ struct velocity_y {
   using type = real;
   static constexpr std::string_view label = "velocity_y";
 };
+/// x at the start of the last step, x^n [m] (written by the leap-frog; the wall-crossing check tests the
+/// path x^n → x^{n+1}, and a particle created in a step starts from its parent's x^n).
+struct step_start_x {
+  using type = real;
+  static constexpr std::string_view label = "step_start_x";
+};
+/// y at the start of the last step [m].
+struct step_start_y {
+  using type = real;
+  static constexpr std::string_view label = "step_start_y";
+};
 /// Particle mass [kg].
 struct mass {
   using type = real;

@@ -8,6 +8,7 @@ add_library(swsph_systems STATIC
   boundaries/open_boundary_state.cpp
   boundaries/virtual_images.cpp
   boundaries/wall_crossing_check.cpp
+  boundaries/wall_grid.cpp
   cell_sort/cell_sort.cpp
   commands/apply_commands.cpp
   depth_newton/depth_newton.cpp

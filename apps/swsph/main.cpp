@@ -5,6 +5,8 @@
 ///   swsph bench-search [--sizes 1e4,1e5,1e6] [--threads 1,2] [--backend openmp,tbb] [--out FILE]
 /// Bad input (missing case, unknown backend, --threads 0, malformed case) -> message naming it, exit 2.
 /// A run that reaches an invalid state (NaN) -> message naming particle, step and time, outputs kept, exit 3.
+/// A run that lost water (fluid removed other than through an open boundary, a wall crossed, or a balance
+/// error over 1e-9) -> message, "mass_conserved": false in run_summary.json, exit 4.
 
 #include <CLI/CLI.hpp>
 #include <spdlog/spdlog.h>
@@ -96,6 +98,12 @@ void write_particles_csv(systems::simulation& sim, const std::string& path) {
         << "," << h[i] << "," << m[i] << "\n";
 }
 
+/// Exit status of a run that lost water (outputs complete, but the result must not be trusted).
+constexpr int exit_lost_water = 4;
+/// Largest |balance error| a run may end with and still count as conserving mass (a float build rounds each
+/// split's masses to 6e-8, so it gets a tolerance scaled to its precision).
+constexpr double balance_tolerance = sizeof(real) == sizeof(float) ? 1e-5 : 1e-9;
+
 volatile std::sig_atomic_t g_interrupt = 0;
 extern "C" void on_sigint(int) { g_interrupt = 1; }
 
@@ -179,13 +187,21 @@ int cmd_run(run_options ro, const common_options& o) {
     return k >= 1 && std::abs(k * ro.checkpoint_every - t) <= 1e-9 * std::max(1.0, cfg.t_end);
   };
   std::ofstream balance(out_dir + "/mass_balance.csv", ro.restart.empty() ? std::ios::trunc : std::ios::app);
-  if (ro.restart.empty()) balance << "time,total_mass,inflow_mass,outflow_mass,relative_drift\n";
+  if (ro.restart.empty()) balance << "time,total_mass,inflow_mass,outflow_mass,lost_mass,relative_drift\n";
+  // Balance error (M − (M0 + in − out))/M0: lost mass is not accounted for, so it shows here too.
+  double worst_balance = 0;
+  auto balance_error = [&] {
+    const auto [in, out] = sim.open_boundary_mass();
+    return mass0 > 0 ? (sim.total_mass() - (mass0 + in - out)) / mass0 : 0.0;
+  };
   auto log_balance = [&] {
     const double m = sim.total_mass();
     const auto [in, out] = sim.open_boundary_mass();
-    char buf[200];
-    std::snprintf(buf, sizeof buf, "%.10g,%.17g,%.17g,%.17g,%.6e\n", sim.world().clock().time, m, in, out,
-                  mass0 > 0 ? (m - (mass0 + in - out)) / mass0 : 0.0);
+    const double e = balance_error();
+    worst_balance = std::max(worst_balance, std::abs(e));
+    char buf[240];
+    std::snprintf(buf, sizeof buf, "%.10g,%.17g,%.17g,%.17g,%.17g,%.6e\n", sim.world().clock().time, m, in, out,
+                  sim.lost().mass, e);
     balance << buf;
     balance.flush();
   };
@@ -275,6 +291,20 @@ int cmd_run(run_options ro, const common_options& o) {
   }
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (exit_code == 3) fields.write(sim, sim.world().clock().time, true);
+  // Water lost: removed other than through an open boundary, through a wall, or a balance error.
+  worst_balance = std::max(worst_balance, std::abs(balance_error()));
+  const auto gone = sim.lost();
+  const double crossings = sim.counter_total("wall_crossings");
+  const bool conserved = gone.particles == 0 && crossings == 0 && worst_balance <= balance_tolerance;
+  if (!conserved) {
+    spdlog::error("water lost: {} fluid particles ({:.6g} kg, {:.3e} of the initial mass) left other than through "
+                  "an open boundary, {} wall crossings, largest mass balance error {:.3e} (tolerance {:g}); "
+                  "see mass_balance.csv",
+                  gone.particles, gone.mass, mass0 > 0 ? gone.mass / mass0 : 0.0, crossings, worst_balance,
+                  balance_tolerance);
+    if (exit_code == 0) exit_code = exit_lost_water;
+  }
+  metrics.record_counts(sim);  // the final state, also when the run stopped between outputs
   metrics.write_json();
   {
     std::ofstream js(out_dir + "/run_summary.json");
@@ -282,8 +312,11 @@ int cmd_run(run_options ro, const common_options& o) {
        << "\",\"threads\":" << sim.scheduler().threads() << ",\"steps\":" << sim.world().clock().step
        << ",\"time\":" << sim.world().clock().time << ",\"wall_seconds\":" << wall
        << ",\"particle_steps_per_second\":" << (wall > 0 ? static_cast<double>(particle_steps) / wall : 0.0)
-       << ",\"fluid_particles\":" << sim.fluid_count() << ",\"completed\":" << (exit_code == 0 ? "true" : "false")
-       << "}\n";
+       << ",\"fluid_particles\":" << sim.fluid_count()
+       << ",\"completed\":" << (exit_code == 0 || exit_code == exit_lost_water ? "true" : "false")
+       << ",\"mass_conserved\":" << (conserved ? "true" : "false") << ",\"lost_particles\":" << gone.particles
+       << ",\"lost_mass\":" << gone.mass << ",\"mass_balance_error\":" << worst_balance
+       << ",\"wall_crossings\":" << crossings << ",\"exit_status\":" << exit_code << "}\n";
   }
   if (!ro.trace.empty()) sim.profiler().write_chrome_trace(ro.trace);
   if (!ro.quiet) std::printf("%s", sim.profiler().table().c_str());

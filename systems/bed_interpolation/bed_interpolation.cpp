@@ -8,6 +8,8 @@
 #include "components/shallow_water.hpp"
 #include "engine/neighbour_list.hpp"
 #include "engine/step_context.hpp"
+#include "engine/world.hpp"
+#include "systems/commands/lost_fluid.hpp"
 #include "systems/solver/correction.hpp"
 #include "systems/solver/solver_settings.hpp"
 
@@ -22,6 +24,11 @@ void bed_interpolation::declare(engine::access& a) const {
   a.read_resource(neighbours::fluid_bed).read_resource(settings_resource);
   a.write<bed_elevation>("fluid").write<bed_gradient_x>("fluid").write<bed_gradient_y>("fluid");
   a.write<bed_curvature>("fluid").write<manning>("fluid").read<engine::particle_id>("fluid");
+  a.read<mass>("fluid").write_resource(lost_fluid_resource);
+}
+
+void bed_interpolation::attach(engine::world& w) {
+  if (!w.has(lost_fluid_resource)) w.emplace<lost_fluid>(lost_fluid_resource);
 }
 
 void bed_interpolation::run(engine::step_context& ctx) {
@@ -41,13 +48,15 @@ void bed_interpolation::run(engine::step_context& ctx) {
   auto K = ctx.write<bed_curvature>("fluid");
   auto n = ctx.write<manning>("fluid");
   auto ids = ctx.read<engine::particle_id>("fluid");
+  auto mass_of = ctx.read<mass>("fluid");
   const int dim = st.dim;
   const real eps2 = st.epsilon * st.epsilon;
   const real curv = static_cast<real>(dim + 2);
-  const std::size_t lost = with_kernel(st.kernel, [&](auto kern) {
+  using tally = std::pair<std::size_t, double>;  // particles and mass removed
+  const tally lost = with_kernel(st.kernel, [&](auto kern) {
     return engine::parallel_reduce(
-        ctx.par(), x.size(), std::size_t(0),
-        [&](std::size_t i) -> std::size_t {
+        ctx.par(), x.size(), tally{0, 0.0},
+        [&](std::size_t i) -> tally {
           real S = 0, sb = 0, sn = 0;
           matrix2 M = matrix2::Zero();
           // Pass 1: Shepard sums and the correction matrix.
@@ -70,7 +79,7 @@ void bed_interpolation::run(engine::step_context& ctx) {
             b[i] = gx[i] = gy[i] = n[i] = 0;
             K[i] = matrix2::Zero();
             ctx.commands().destroy("fluid", ids[i]);
-            return 1;
+            return {1, static_cast<double>(mass_of[i])};
           }
           const real bi = sb / S;
           b[i] = bi;
@@ -101,11 +110,16 @@ void bed_interpolation::run(engine::step_context& ctx) {
           gx[i] = g0;
           gy[i] = dim == 2 ? g1 : real(0);
           K[i] = k;
-          return 0;
+          return {0, 0.0};
         },
-        [](std::size_t a, std::size_t c) { return a + c; });
+        [](tally a, tally c) { return tally{a.first + c.first, a.second + c.second}; });
   });
-  if (lost) ctx.report("fluid_without_bed", static_cast<double>(lost));
+  if (lost.first) {
+    ctx.report("fluid_without_bed", static_cast<double>(lost.first));
+    auto& gone = ctx.write_resource<lost_fluid>(lost_fluid_resource);
+    gone.particles += lost.first;
+    gone.mass += lost.second;
+  }
 }
 
 }  // namespace swsph::systems

@@ -10,13 +10,15 @@
 /// with W_ib = W(r_ib, h_b), the bed particle's own h.
 ///
 /// Reads:  fluid/position_x, position_y; bed/position_x, position_y, bed_elevation, manning,
-///         smoothing_length, area; neighbours/fluid_bed; solver/settings.
-/// Writes: fluid/bed_elevation, bed_gradient_x, bed_gradient_y, bed_curvature, manning.
+///         smoothing_length, area; neighbours/fluid_bed; solver/settings; fluid/mass.
+/// Writes: fluid/bed_elevation, bed_gradient_x, bed_gradient_y, bed_curvature, manning; fluid/lost (the
+///         removed particles' count and mass: water lost, systems/commands/lost_fluid.hpp).
 /// Phase:  bed.   Timing group: C(t) (the seed counts the bed with the depth stage).
 /// Choices (scheme.md §21): the code computes b_i after the drift and ∇b, K, n at the start of the next step
 /// at the same positions — computed here once, after the drift, which is the same thing. A fluid particle with
 /// no bed particle within reach (S_i = 0) is removed in the code; here it is queued for deletion through the
-/// command buffer (applied at the next barrier), reported as `fluid_without_bed`, and gets b = 0, no slope and
+/// command buffer (applied at the next barrier), reported as `fluid_without_bed`, tallied as lost fluid
+/// (the run then fails: water left other than through an open boundary), and gets b = 0, no slope and
 /// no friction until then. In 1-D the curvature factor d_m + 2 is 3 and L is 1/M_xx.
 
 #include "engine/system.hpp"
@@ -30,6 +32,7 @@ class bed_interpolation final : public engine::system {
   engine::phase phase() const override { return engine::phase::bed; }
   engine::timing_group group() const override { return engine::timing_group::depth; }
   void declare(engine::access& a) const override;
+  void attach(engine::world& w) override;
   void run(engine::step_context& ctx) override;
 };
 

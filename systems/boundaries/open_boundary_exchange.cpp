@@ -14,6 +14,7 @@
 #include "engine/cell_grid.hpp"
 #include "engine/step_context.hpp"
 #include "engine/world.hpp"
+#include "systems/commands/lost_fluid.hpp"
 #include "systems/setup/initial_particles.hpp"
 #include "systems/solver/solver_settings.hpp"
 
@@ -54,12 +55,13 @@ void open_boundary_exchange::declare(engine::access& a) const {
   }
   a.read<open_boundary_index>(ob_set);
   a.read_resource(open_boundaries_resource).read_resource(settings_resource);
-  a.write_resource(open_boundary_flux_resource);
+  a.write_resource(open_boundary_flux_resource).write_resource(lost_fluid_resource);
 }
 
 void open_boundary_exchange::attach(engine::world& w) {
   if (!w.has(open_boundary_flux_resource)) w.emplace<open_boundary_flux>(open_boundary_flux_resource);
   flux_ = &w.get<open_boundary_flux>(open_boundary_flux_resource);
+  if (!w.has(lost_fluid_resource)) w.emplace<lost_fluid>(lost_fluid_resource);
 }
 
 void open_boundary_exchange::save_state(std::ostream& os) const {
@@ -94,16 +96,14 @@ void open_boundary_exchange::run(engine::step_context& ctx) {
   // Fluid: 0 stays, 1 + b leaves through boundary b, `outside` leaves the domain box.
   constexpr std::uint32_t outside = UINT32_MAX;
   flag_.assign(f.x.size(), 0);
+  // A particle past a boundary left through it even if the same step also took it out of the box.
   engine::parallel_for(ctx.par(), f.x.size(), [&](std::size_t i) {
-    if (f.x[i] < x_min_ || f.x[i] > x_max_ || f.y[i] < y_min_ || f.y[i] > y_max_) {
-      flag_[i] = outside;
-      return;
-    }
     for (std::size_t b = 0; b < nb; ++b)
       if (frames[b].xi(f.x[i], f.y[i]) < 0 && frames[b].lateral(frames[b].zeta(f.x[i], f.y[i]))) {
         flag_[i] = static_cast<std::uint32_t>(1 + b);
         return;
       }
+    if (f.x[i] < x_min_ || f.x[i] > x_max_ || f.y[i] < y_min_ || f.y[i] > y_max_) flag_[i] = outside;
   });
 
   // Buffer particles that survive this step (their positions are what δ_min checks see), plus those
@@ -209,6 +209,8 @@ void open_boundary_exchange::run(engine::step_context& ctx) {
       s.get<search_smoothing_length>()[r] = c.h;
       s.get<alpha>()[r] = dm * rho_w * c.d;
       s.get<continuity_rate>()[r] = 0;
+      s.get<step_start_x>()[r] = c.x;  // it starts its life here: no path to check
+      s.get<step_start_y>()[r] = c.y;
     };
     if (best < f.x.size()) {
       const engine::particle_id_t tid = f.id[best];
@@ -234,9 +236,14 @@ void open_boundary_exchange::run(engine::step_context& ctx) {
   for (std::size_t i = 0; i < f.x.size(); ++i) {
     if (flag_[i] == 0) continue;
     cmd.destroy("fluid", f.id[i]);
+    if (flag_[i] == outside) {  // out of the box away from every open boundary: water lost
+      auto& gone = ctx.write_resource<lost_fluid>(lost_fluid_resource);
+      gone.mass += static_cast<double>(f.m[i]);
+      ++gone.particles;
+      continue;
+    }
     flux.outflow_mass += static_cast<double>(f.m[i]);
     ++flux.left;
-    if (flag_[i] == outside) continue;
     const std::uint32_t bi = flag_[i] - 1u;
     const auto& b = obs[bi];
     carried c = f.at(i);

@@ -5,7 +5,8 @@
 /// topology barrier):
 ///   fluid → buffer: a fluid particle with ξ < 0 and 0 ≤ ζ ≤ ℓ of some boundary is removed; a buffer
 ///     particle with its state is created there unless another buffer particle (live, or created in this
-///     step) lies within δ_min. A fluid particle outside the [domain] box is removed too.
+///     step) lies within δ_min. A fluid particle outside the [domain] box (and past no boundary) is removed
+///     too and tallied as lost fluid (fluid/lost: water lost, the run fails), not as outflow.
 ///   buffer → fluid: a buffer particle with ξ > 0 becomes a fluid particle (m_ref = m, h0 = h, d0 = d,
 ///     ρ = ρw d, α = d_m ρ, D = 0), and a replacement buffer particle is placed at ξ − 2Δ_k unless one lies
 ///     within δ_min; the new fluid particle starts as a copy of its nearest fluid neighbour, so every other
@@ -22,7 +23,7 @@
 ///         depth, density, smoothing_length, reference_depth, reference_smoothing_length, particle_id;
 ///         open_boundary/ the same columns and open_boundary_index;
 ///         open_boundaries/config, solver/settings.
-/// Writes: open_boundaries/flux; commands (creation/deletion in fluid and open_boundary).
+/// Writes: open_boundaries/flux, fluid/lost; commands (creation/deletion in fluid and open_boundary).
 /// Phase:  integrate (after the drift and the buffer motion).   Timing group: other.
 /// Choices (scheme.md §16.4, §21.5): particles created in this step are seen by the δ_min checks (the code
 /// only sees those already in its cell lists); the inverse frame transform is x_k + ξ n + ζ t (the code

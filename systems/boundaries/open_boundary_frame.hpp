@@ -23,7 +23,7 @@ inline constexpr const char* open_boundary_flux_resource = "open_boundaries/flux
 /// Mass and particle tally of the open boundaries since the start of the run (checkpointed).
 struct open_boundary_flux {
   double inflow_mass = 0;          ///< mass of buffer particles that became fluid [kg]
-  double outflow_mass = 0;         ///< mass of fluid particles removed (through a boundary or out of the domain)
+  double outflow_mass = 0;         ///< mass of fluid particles removed through a boundary
   std::uint64_t entered = 0;       ///< fluid particles created from buffer particles
   std::uint64_t left = 0;          ///< fluid particles removed
 };

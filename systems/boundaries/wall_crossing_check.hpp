@@ -1,36 +1,26 @@
 #pragma once
 /// \file wall_crossing_check.hpp
-/// System `wall_crossing_check` — asserts the walls hold: after the drift, every fluid particle's step
-/// x^n → x^{n+1} (x^n = x^{n+1} − Δt û^{n+1/2}) is tested against every wall segment of the case (in 1-D
-/// against the wall points); crossings are counted and reported as the counter `wall_crossings`, which the
-/// case metrics turn into the metric of that name (the validation tests require 0).
+/// System `wall_crossing_check` — asserts the walls hold: after the step's drift and its topology changes
+/// (splitting, merging, open-boundary exchange), every fluid particle's path x^n → x^{n+1} (x^n: the
+/// step_start columns the leap-frog writes; a daughter or merged particle starts from its parent's x^n) is
+/// tested against the wall segments near it (the wall grid, systems/boundaries/wall_grid.hpp; 1-D: the
+/// wall points). Paths that cross or touch a wall are counted and reported as the counter `wall_crossings`,
+/// which the case metrics turn into the metric of that name; the leap-frog's wall guard keeps it at 0, and
+/// a run with a crossing ends with the lost-water exit status (apps/swsph).
 ///
-/// Reads:  fluid/position_x, position_y, half_velocity_x, half_velocity_y; resource walls/segments; the clock.
-/// Writes: nothing (a check). Phase: integrate (after leapfrog). Timing group: other.
-
-#include <vector>
+/// Reads:  fluid/position_x, position_y, step_start_x, step_start_y, particle_id; resource walls/grid; the clock.
+/// Writes: nothing (a check). Phase: topology (after the structural systems). Timing group: other.
 
 #include "engine/system.hpp"
+#include "systems/boundaries/wall_grid.hpp"
 
 namespace swsph::systems {
-
-/// A wall segment for the crossing test (x0 == x1, y0 == y1 for a 1-D wall point).
-struct wall_line {
-  double x0, y0, x1, y1;  ///< end points
-};
-
-/// Whether the segment p → q crosses (or touches) any wall segment; a 1-D wall point is crossed when p and q
-/// lie on different sides of it (or on it). Used by splitting and merging to never act across a wall.
-bool segment_crosses_walls(const std::vector<wall_line>& walls, double px, double py, double qx, double qy);
-
-/// Resource name of the segments.
-inline constexpr const char* wall_segments_resource = "walls/segments";
 
 /// The crossing check.
 class wall_crossing_check final : public engine::system {
  public:
   std::string name() const override { return "wall_crossing_check"; }
-  engine::phase phase() const override { return engine::phase::integrate; }
+  engine::phase phase() const override { return engine::phase::topology; }
   void declare(engine::access& a) const override;
   void run(engine::step_context& ctx) override;
 };

@@ -1,5 +1,5 @@
 /// \file leapfrog.cpp
-/// Kick-drift leap-frog with variable step (scheme.md §14).
+/// Kick-drift leap-frog with variable step (scheme.md §14) and the wall guard.
 
 #include "systems/integration/leapfrog.hpp"
 
@@ -9,6 +9,7 @@
 #include "components/shallow_water.hpp"
 #include "engine/error.hpp"
 #include "engine/step_context.hpp"
+#include "systems/boundaries/wall_grid.hpp"
 
 namespace swsph::systems {
 
@@ -18,7 +19,50 @@ void leapfrog::declare(engine::access& a) const {
   a.read<accel_x>("fluid").read<accel_y>("fluid").read<engine::particle_id>("fluid");
   a.write<position_x>("fluid").write<position_y>("fluid").write<velocity_x>("fluid").write<velocity_y>("fluid");
   a.write<half_velocity_x>("fluid").write<half_velocity_y>("fluid").write_resource("clock");
+  a.write<step_start_x>("fluid").write<step_start_y>("fluid");
+  if (walls_) a.read_resource(wall_grid_resource);
 }
+
+namespace {
+/// Ends a drift p → q that meets a wall on the side of p, and removes the velocity components into it.
+void stop_at_wall(const wall_grid& grid, const wall_hit& hit, real& x, real& y, real px, real py, real& hu, real& hv,
+                  real& u, real& v) {
+  const wall_line& w = grid.walls()[hit.wall];
+  const double qx = x, qy = y;
+  double nx = 0, ny = 0;
+  if (w.x0 == w.x1 && w.y0 == w.y1) {  // 1-D wall point
+    nx = px > w.x0 ? 1.0 : px < w.x0 ? -1.0 : (hu > 0 ? -1.0 : 1.0);
+  } else {
+    const double tx = w.x1 - w.x0, ty = w.y1 - w.y0, len = std::hypot(tx, ty);
+    nx = -ty / len;
+    ny = tx / len;
+    const double side = (px - w.x0) * nx + (py - w.y0) * ny;
+    const double into = hu * nx + hv * ny;
+    if (side < 0 || (side == 0 && into > 0)) {
+      nx = -nx;
+      ny = -ny;
+    }
+  }
+  const double delta = w.spacing > 0 ? 0.2 * w.spacing : 1e-3 * std::hypot(qx - px, qy - py);
+  const double ex = px + hit.t * (qx - px) + delta * nx, ey = py + hit.t * (qy - py) + delta * ny;
+  if (grid.crosses(px, py, ex, ey)) {
+    x = px;
+    y = py;
+  } else {
+    x = static_cast<real>(ex);
+    y = static_cast<real>(ey);
+  }
+  auto remove_into = [&](real& a, real& b) {
+    const double un = a * nx + b * ny;
+    if (un < 0) {
+      a = static_cast<real>(a - un * nx);
+      b = static_cast<real>(b - un * ny);
+    }
+  };
+  remove_into(hu, hv);
+  remove_into(u, v);
+}
+}  // namespace
 
 void leapfrog::run(engine::step_context& ctx) {
   auto& clock = ctx.write_clock();
@@ -31,25 +75,43 @@ void leapfrog::run(engine::step_context& ctx) {
   auto v = ctx.write<velocity_y>("fluid");
   auto hu = ctx.write<half_velocity_x>("fluid");
   auto hv = ctx.write<half_velocity_y>("fluid");
+  auto x0 = ctx.write<step_start_x>("fluid");
+  auto y0 = ctx.write<step_start_y>("fluid");
+  const wall_grid* grid = walls_ ? &ctx.read_resource<wall_grid>(wall_grid_resource) : nullptr;
   const real dt = static_cast<real>(clock.dt);
   const real kick = static_cast<real>(0.5 * (clock.dt + clock.dt_prev));
-  const std::size_t bad = engine::parallel_reduce(
-      ctx.par(), x.size(), x.size(),
+  struct outcome {
+    std::size_t bad;        // first non-finite particle (size if none)
+    std::size_t reflected;  // drifts stopped at a wall
+  };
+  const std::size_t n = x.size();
+  const outcome r = engine::parallel_reduce(
+      ctx.par(), n, outcome{n, 0},
       [&](std::size_t i) {
         hu[i] += kick * ax[i];
         hv[i] += kick * ay[i];
         u[i] = hu[i] + real(0.5) * dt * ax[i];
         v[i] = hv[i] + real(0.5) * dt * ay[i];
+        x0[i] = x[i];
+        y0[i] = y[i];
         x[i] += dt * hu[i];
         y[i] += dt * hv[i];
         const bool ok = std::isfinite(x[i]) && std::isfinite(y[i]) && std::isfinite(u[i]) && std::isfinite(v[i]);
-        return ok ? x.size() : i;
+        if (!ok) return outcome{i, 0};
+        if (grid) {
+          if (const auto hit = grid->first_hit(x0[i], y0[i], x[i], y[i])) {
+            stop_at_wall(*grid, *hit, x[i], y[i], x0[i], y0[i], hu[i], hv[i], u[i], v[i]);
+            return outcome{n, 1};
+          }
+        }
+        return outcome{n, 0};
       },
-      [](std::size_t a, std::size_t b) { return std::min(a, b); });
-  if (bad < x.size())
-    throw engine::simulation_error("non-finite position or velocity of fluid particle id " + std::to_string(ids[bad]) +
+      [](outcome a, outcome b) { return outcome{std::min(a.bad, b.bad), a.reflected + b.reflected}; });
+  if (r.bad < n)
+    throw engine::simulation_error("non-finite position or velocity of fluid particle id " + std::to_string(ids[r.bad]) +
                               " at t = " + std::to_string(clock.time) + " s (step " + std::to_string(clock.step) +
-                              ", acceleration " + std::to_string(ax[bad]) + ", " + std::to_string(ay[bad]) + ")");
+                              ", acceleration " + std::to_string(ax[r.bad]) + ", " + std::to_string(ay[r.bad]) + ")");
+  if (grid) ctx.report("wall_reflections", static_cast<double>(r.reflected));
   clock.time += clock.dt;
   clock.dt_prev = clock.dt;
   ++clock.step;

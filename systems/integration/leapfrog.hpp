@@ -5,12 +5,22 @@
 ///   x^{n+1} = x^n + Δt^n û^{n+1/2};   then t += Δt^n, Δt^{n-1} ← Δt^n, step += 1.
 /// Depth and h are advanced by the depth system (predictor + Newton) at x^{n+1}.
 ///
-/// Reads:  fluid/accel_x, accel_y, particle_id.
-/// Writes: fluid/position_x, position_y, velocity_x, velocity_y, half_velocity_x, half_velocity_y; clock.
+/// Reads:  fluid/accel_x, accel_y, particle_id; with walls the resource walls/grid.
+/// Writes: fluid/position_x, position_y, velocity_x, velocity_y, half_velocity_x, half_velocity_y,
+///         step_start_x, step_start_y (x^n, for the wall-crossing check); clock.
 /// Phase:  integrate.   Timing group: A(t).
 /// Choice (scheme.md §14, §21.7): the first kick is a half kick, û^{1/2} = u^0 + ½Δt^0 a^0 (Δt^{-1} = 0), in
 /// both variable and fixed mode — the standard leap-frog start; the code uses a full kick in variable mode.
 /// A non-finite position or velocity stops the run with the particle id, step and time.
+///
+/// Wall guard (the last line of defence behind the wall images of scheme.md §15; issue 14): a drift
+/// x^n → x^n + Δt û that would cross or touch a wall segment (found through the wall grid) instead ends at
+/// the first wall met, moved δ = 0.2 Δv (Δv the wall's spacing) back along the wall's normal to the side of
+/// x^n, and the normal components of û and u that point into the wall are **removed** (set to 0; the
+/// tangential ones are kept: an inelastic, free-slip stop rather than a reflection, which at a corner could
+/// send the particle into the other wall). If that end point would itself cross a wall (a concave corner),
+/// the particle stays at x^n. Each such step is counted as the counter `wall_reflections`. Particles are
+/// never deleted for reaching a wall. In 1-D the walls are points and the normal is ±1.
 
 #include "engine/system.hpp"
 
@@ -19,11 +29,16 @@ namespace swsph::systems {
 /// The leap-frog system.
 class leapfrog final : public engine::system {
  public:
+  /// With `walls`, the wall guard is on (the world holds the resource walls/grid).
+  explicit leapfrog(bool walls = false) : walls_(walls) {}
   std::string name() const override { return "leapfrog"; }
   engine::phase phase() const override { return engine::phase::integrate; }
   engine::timing_group group() const override { return engine::timing_group::acceleration; }
   void declare(engine::access& a) const override;
   void run(engine::step_context& ctx) override;
+
+ private:
+  bool walls_ = false;
 };
 
 }  // namespace swsph::systems

@@ -11,7 +11,7 @@
 #include "components/shallow_water.hpp"
 #include "engine/binary_io.hpp"
 #include "engine/step_context.hpp"
-#include "systems/boundaries/wall_crossing_check.hpp"
+#include "systems/boundaries/wall_grid.hpp"
 #include "systems/kernels/kernels.hpp"
 #include "systems/solver/solver_settings.hpp"
 #include "systems/splitting/particle_splitting.hpp"
@@ -22,7 +22,7 @@ using namespace components;
 
 void particle_merging::declare(engine::access& a) const {
   a.structural("fluid").read_resource(settings_resource);
-  if (walls_) a.read_resource(wall_segments_resource);
+  if (walls_) a.read_resource(wall_grid_resource);
   if (splitting_) a.read_resource(split_families_resource);
 }
 
@@ -39,8 +39,7 @@ void particle_merging::load_state(std::istream& is) {
 void particle_merging::run(engine::step_context& ctx) {
   const auto& st = ctx.read_resource<solver_settings>(settings_resource);
   auto& f = ctx.structural("fluid");
-  const std::vector<wall_line>* walls =
-      walls_ ? &ctx.read_resource<std::vector<wall_line>>(wall_segments_resource) : nullptr;
+  const wall_grid* walls = walls_ ? &ctx.read_resource<wall_grid>(wall_grid_resource) : nullptr;
   std::set<engine::particle_id_t> pending;
   if (splitting_)
     for (const auto& fam : ctx.read_resource<std::vector<split_family>>(split_families_resource)) {
@@ -51,21 +50,11 @@ void particle_merging::run(engine::step_context& ctx) {
   auto ids = f.ids();
   auto x = f.get<position_x>(), y = f.get<position_y>();
   auto m = f.get<mass>(), d = f.get<depth>(), h = f.get<smoothing_length>();
-  // Distance from (px, py) to the nearest wall segment.
-  auto wall_distance = [&](double px, double py) {
-    double best = 1e300;
-    for (const auto& wl : *walls) {
-      const double tx = wl.x1 - wl.x0, ty = wl.y1 - wl.y0, len2 = tx * tx + ty * ty;
-      const double s = len2 > 0 ? std::clamp(((px - wl.x0) * tx + (py - wl.y0) * ty) / len2, 0.0, 1.0) : 0.0;
-      best = std::min(best, std::hypot(px - wl.x0 - s * tx, py - wl.y0 - s * ty));
-    }
-    return best;
-  };
   // Candidates, in index order (identical under every backend).
   cand_.clear();
   for (std::uint32_t i = 0; i < f.size(); ++i) {
     if (!(d[i] > 0)) continue;
-    if (walls && wall_distance(x[i], y[i]) < st.support * h[i]) continue;
+    if (walls && walls->near(x[i], y[i], st.support * h[i])) continue;
     const double area = m[i] / (rho_w * d[i]);
     for (const auto& z : settings_.zones)
       if (x[i] > z.x_min && x[i] < z.x_max && y[i] > z.y_min && y[i] < z.y_max &&
@@ -115,7 +104,7 @@ void particle_merging::run(engine::step_context& ctx) {
       if (l == UINT32_MAX || nearest[l] != k || l < k) continue;  // mutual pairs, each once
       std::size_t a = cand_[k], b = cand_[l];
       if (ids[b] < ids[a]) std::swap(a, b);  // a survives
-      if (walls && segment_crosses_walls(*walls, x[a], y[a], x[b], y[b])) continue;
+      if (walls && walls->crosses(x[a], y[a], x[b], y[b])) continue;
       const double ma = m[a], mb = m[b], mM = ma + mb;
       const double xM = (ma * x[a] + mb * x[b]) / mM, yM = (ma * y[a] + mb * y[b]) / mM;
       const double S = ma * kern.w(static_cast<real>(std::hypot(xM - x[a], yM - y[a])), h[a], st.dim) +

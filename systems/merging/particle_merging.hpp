@@ -22,7 +22,7 @@
 /// cross the side walls of dbdb (56 crossing steps at 0.015 m before this rule, none after).
 ///
 /// Reads/writes: every fluid column (structural: a barrier, after particle_splitting); reads solver/settings,
-/// walls/segments (with walls), splitting/families (with splitting).
+/// walls/grid (with walls), splitting/families (with splitting).
 /// Phase: topology.   Timing group: A(t).   Counter: merges.
 
 #include <string>

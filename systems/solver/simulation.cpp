@@ -34,6 +34,7 @@
 #include "systems/boundaries/open_boundary_motion.hpp"
 #include "systems/boundaries/open_boundary_state.hpp"
 #include "systems/boundaries/wall_crossing_check.hpp"
+#include "systems/boundaries/wall_grid.hpp"
 #include "systems/timestep/cfl_timestep.hpp"
 
 namespace swsph::systems {
@@ -121,7 +122,7 @@ void register_solver_systems(engine::system_registry& r) {
   r.add({"cfl_timestep", "CFL time step with wall limit, landing on output times (seed eq. 10)", "builtin",
          [](const engine::parameters& p) { return std::make_unique<cfl_timestep>(flag(p, "walls")); }});
   r.add({"leapfrog", "variable-step leap-frog kick and drift (seed eq. 9)", "builtin",
-         [](const engine::parameters&) { return std::make_unique<leapfrog>(); }});
+         [](const engine::parameters& p) { return std::make_unique<leapfrog>(flag(p, "walls")); }});
   r.add({"particle_splitting", "7-daughter hexagonal splitting in refinement zones (Vacondio et al. 2012)",
          "builtin", [](const engine::parameters& p) {
            splitting_settings s;
@@ -245,9 +246,9 @@ engine::pipeline_recipe simulation::make_recipe(bool initialisation) {
       names.emplace_back(n);
   if (!initialisation && has_open_boundaries())
     for (const char* n : {"open_boundary_motion", "open_boundary_exchange"}) names.emplace_back(n);
-  if (!initialisation && has_walls()) names.emplace_back("wall_crossing_check");
   if (split) names.emplace_back("particle_splitting");
   if (merge) names.emplace_back("particle_merging");
+  if (!initialisation && has_walls()) names.emplace_back("wall_crossing_check");  // after the topology changes
   for (const char* n : {"cell_sort", "neighbour_search"}) names.emplace_back(n);
   if (has_bed()) names.emplace_back("bed_interpolation");
   names.emplace_back("depth_newton");
@@ -279,6 +280,8 @@ void simulation::create_sets(std::vector<std::pair<bool, double>>* init) {
   generate_fluid(case_, fluid, init);
   for (auto* col : {&fluid}) {
     col->add<mass>();
+    col->add<step_start_x>();
+    col->add<step_start_y>();
     col->add<reference_mass>();
     col->add<density>();
     col->add<depth>();
@@ -311,8 +314,9 @@ void simulation::create_sets(std::vector<std::pair<bool, double>>* init) {
   }
   if (has_walls()) {
     generate_walls(case_, world_.add_set("virtual"));
-    auto& lines = world_.emplace<std::vector<wall_line>>(wall_segments_resource);
-    for (const auto& w : case_.walls) lines.push_back({w.x0, w.y0, w.x1, w.y1});
+    std::vector<wall_line> lines;
+    for (const auto& w : case_.walls) lines.push_back({w.x0, w.y0, w.x1, w.y1, w.spacing});
+    world_.emplace<wall_grid>(wall_grid_resource, std::move(lines));
   }
   if (has_open_boundaries()) {
     auto& buffer = world_.add_set(std::string(sets::open_boundary));
@@ -392,6 +396,8 @@ void simulation::initialise() {
   finish_setup();
   init_scheduler_->prepare(init_);
   init_scheduler_->run_step(world_);
+  initial_particles_ = fluid.size();
+  initial_mass_ = total_mass();
   if (case_.splitting.enabled || case_.merging.enabled) {
     // Split and merge triggers: ratio × the largest particle area after the initial density solve (§4).
     auto m = fluid.get<mass>();
@@ -469,6 +475,17 @@ void simulation::save_checkpoint(const std::string& path, double extra) const {
     put(os, w.clock());
     put(os, w.get<solver_settings>(settings_resource));
     put(os, extra);
+    // The run's record: lost fluid, the initial particle count and every counter's total so far.
+    put(os, lost());
+    put<std::uint64_t>(os, initial_particles_);
+    put(os, initial_mass_);
+    std::map<std::string, double> totals = carried_counters_;
+    for (const auto& [name, c] : profiler_.counters()) totals[name] += c.total;
+    put<std::uint64_t>(os, totals.size());
+    for (const auto& [name, v] : totals) {
+      put_string(os, name);
+      put(os, v);
+    }
     put<std::uint64_t>(os, step_.nodes().size());
     for (const auto& n : step_.nodes()) {
       std::ostringstream state;
@@ -515,7 +532,18 @@ double simulation::restore(const std::string& path) {
   w.clock() = take<engine::sim_clock>(is);
   w.get<solver_settings>(settings_resource) = take<solver_settings>(is);
   const double extra = take<double>(is);
+  const auto gone = take<lost_fluid>(is);
+  initial_particles_ = take<std::uint64_t>(is);
+  initial_mass_ = take<double>(is);
+  carried_counters_.clear();
+  const auto counters = take<std::uint64_t>(is);
+  for (std::uint64_t k = 0; k < counters && is; ++k) {
+    const auto name = take_string(is, path);
+    carried_counters_[name] = take<double>(is);
+  }
   finish_setup();
+  if (!world_.has(lost_fluid_resource)) world_.emplace<lost_fluid>(lost_fluid_resource);
+  world_.get<lost_fluid>(lost_fluid_resource) = gone;
   const auto nodes = take<std::uint64_t>(is);
   if (nodes != step_.nodes().size())
     throw engine::input_error("checkpoint '" + path + "' holds another pipeline (" + std::to_string(nodes) +
@@ -590,6 +618,18 @@ double simulation::total_mass() {
   return engine::parallel_reduce(
       scheduler_->par(), m.size(), 0.0, [&](std::size_t i) { return static_cast<double>(m[i]); },
       [](double a, double b) { return a + b; });
+}
+
+lost_fluid simulation::lost() const {
+  if (!world_.has(lost_fluid_resource)) return {};
+  return const_cast<engine::world&>(world_).get<lost_fluid>(lost_fluid_resource);
+}
+
+double simulation::counter_total(const std::string& name) const {
+  double v = 0;
+  if (auto it = carried_counters_.find(name); it != carried_counters_.end()) v += it->second;
+  if (auto it = profiler_.counters().find(name); it != profiler_.counters().end()) v += it->second.total;
+  return v;
 }
 
 std::pair<double, double> simulation::open_boundary_mass() const {

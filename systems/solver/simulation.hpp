@@ -16,6 +16,7 @@
 
 #include <csignal>
 #include <functional>
+#include <map>
 #include <memory>
 #include <string>
 
@@ -25,6 +26,7 @@
 #include "engine/scheduler.hpp"
 #include "engine/system_registry.hpp"
 #include "engine/world.hpp"
+#include "systems/commands/lost_fluid.hpp"
 #include "systems/setup/case_file.hpp"
 #include "systems/solver/solver_settings.hpp"
 
@@ -103,6 +105,16 @@ class simulation {
   bool has_open_boundaries() const { return !case_.open_boundaries.empty(); }
   /// Mass that entered / left through open boundaries so far (0, 0 without them).
   std::pair<double, double> open_boundary_mass() const;
+  /// Fluid lost so far other than through an open boundary (fluid/lost; zero if no system can lose any),
+  /// carried across checkpoints.
+  lost_fluid lost() const;
+  /// A counter's total over the whole run (the profiler's since this process started, plus what a
+  /// checkpoint carried from before a restart): splits, merges, wall_crossings, wall_reflections, ...
+  double counter_total(const std::string& name) const;
+  /// Fluid particles after the initialisation of the run (carried across restarts).
+  std::size_t initial_particles() const { return initial_particles_; }
+  /// Total fluid mass after the initialisation of the run (carried across restarts).
+  double initial_mass() const { return initial_mass_; }
   /// Whether there is bed data at all (slope and friction terms are needed).
   bool has_bed_data() const { return case_.bed.has_value(); }
 
@@ -125,6 +137,9 @@ class simulation {
   std::function<void()> on_step_;
   std::function<void(engine::pipeline_recipe&)> edit_recipe_;
   engine::pipeline_recipe step_recipe_;
+  std::size_t initial_particles_ = 0;
+  double initial_mass_ = 0;
+  std::map<std::string, double> carried_counters_;  // counter totals before a restart
 };
 
 }  // namespace swsph::systems

@@ -10,7 +10,7 @@
 #include "components/shallow_water.hpp"
 #include "engine/step_context.hpp"
 #include "engine/world.hpp"
-#include "systems/boundaries/wall_crossing_check.hpp"
+#include "systems/boundaries/wall_grid.hpp"
 #include "systems/solver/solver_settings.hpp"
 
 namespace swsph::systems {
@@ -19,7 +19,7 @@ using namespace components;
 
 void particle_splitting::declare(engine::access& a) const {
   a.structural("fluid").read_resource(settings_resource).write_resource(split_families_resource);
-  if (walls_) a.read_resource(wall_segments_resource);
+  if (walls_) a.read_resource(wall_grid_resource);
 }
 
 
@@ -45,8 +45,7 @@ void particle_splitting::run(engine::step_context& ctx) {
         }
     }
   }
-  const std::vector<wall_line>* walls =
-      walls_ ? &ctx.read_resource<std::vector<wall_line>>(wall_segments_resource) : nullptr;
+  const wall_grid* walls = walls_ ? &ctx.read_resource<wall_grid>(wall_grid_resource) : nullptr;
   std::size_t skipped = 0;
   for (const auto i : candidates_) {
     if (walls) {
@@ -60,7 +59,7 @@ void particle_splitting::run(engine::step_context& ctx) {
       for (int k = 0; k < 6 && !blocked; ++k) {
         const double th = th0 + k * std::numbers::pi / 3;
         // Test a little beyond the daughter (its own support must not straddle the wall either).
-        blocked = segment_crosses_walls(*walls, xP0, yP0, xP0 + 1.5 * reach0 * std::cos(th), yP0 + 1.5 * reach0 * std::sin(th));
+        blocked = walls->crosses(xP0, yP0, xP0 + 1.5 * reach0 * std::cos(th), yP0 + 1.5 * reach0 * std::sin(th));
       }
       if (blocked) {
         ++skipped;

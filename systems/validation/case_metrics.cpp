@@ -52,8 +52,8 @@ void case_metrics::observe(simulation& sim, double t, bool final) {
   const double m = sim.total_mass();
   if (!started_) {  // the first observation: t = 0, or the restart time of a restarted run
     started_ = true;
-    mass0_ = m;
-    values_["particles_initial"] = static_cast<double>(sim.fluid_count());
+    mass0_ = sim.initial_mass() > 0 ? sim.initial_mass() : m;  // the run's, also after a restart
+    values_["particles_initial"] = static_cast<double>(sim.initial_particles());
     auto& w = sim.world();
     values_["virtual_particles"] = w.has_set("virtual") ? static_cast<double>(w.set("virtual").size()) : 0.0;
     values_["bed_particles"] = w.has_set("bed") ? static_cast<double>(w.set("bed").size()) : 0.0;
@@ -76,10 +76,10 @@ void case_metrics::observe(simulation& sim, double t, bool final) {
   }
   // Balance error: mass now against initial + inflow − outflow (0, 0 without open boundaries).
   const auto [m_in, m_out] = sim.open_boundary_mass();
-  if (!started_balance_) {
+  if (!started_balance_) {  // the open-boundary tallies count from the run's start (restored on a restart)
     started_balance_ = true;
-    in0_ = m_in;
-    out0_ = m_out;
+    in0_ = sim.initial_mass() > 0 ? 0.0 : m_in;
+    out0_ = sim.initial_mass() > 0 ? 0.0 : m_out;
   }
   const double drift = mass0_ > 0 ? std::abs(m - (mass0_ + (m_in - in0_) - (m_out - out0_))) / mass0_ : 0.0;
   values_["mass_relative_drift"] = std::max(values_["mass_relative_drift"], drift);
@@ -87,7 +87,6 @@ void case_metrics::observe(simulation& sim, double t, bool final) {
     values_["inflow_mass"] = m_in - in0_;
     values_["outflow_mass"] = m_out - out0_;
   }
-  values_["particles_final"] = static_cast<double>(sim.fluid_count());
   const auto& type = case_.reference.type;
   const bool steady = type == "uniform_flow" || type == "steady_flow";
   if (type == "thacker" || steady || !case_.gauges.empty() || !case_.probes.empty()) {
@@ -104,26 +103,28 @@ void case_metrics::observe(simulation& sim, double t, bool final) {
   if (steady) steady_flow(sim, t, final);
   if (!case_.gauges.empty()) gauges(sim, t, final);
   if (!case_.probes.empty() && !out_dir_.empty()) probes(sim, t);
-  if (!case_.walls.empty()) {
-    const auto& c = sim.profiler().counters();
-    auto it = c.find("wall_crossings");
-    values_["wall_crossings"] = it == c.end() ? 0.0 : it->second.total;
-  }
+  record_counts(sim);
   if (case_.splitting.enabled || case_.merging.enabled) {
     counts_.emplace_back(t, sim.fluid_count());
-    const auto& c = sim.profiler().counters();
-    auto total = [&](const char* name) {
-      auto it = c.find(name);
-      return it == c.end() ? 0.0 : it->second.total;
-    };
-    if (case_.splitting.enabled) values_["splits_total"] = total("splits");
-    if (case_.merging.enabled) values_["merges_total"] = total("merges");
     if (final && !out_dir_.empty()) {
       std::ofstream csv(csv_path("particle_count.csv"));
       csv << "time,particles\n";
       for (const auto& [tt, n] : counts_) csv << tt << "," << n << "\n";
     }
   }
+}
+
+void case_metrics::record_counts(simulation& sim) {
+  values_["particles_final"] = static_cast<double>(sim.fluid_count());
+  if (!case_.walls.empty()) {
+    values_["wall_crossings"] = sim.counter_total("wall_crossings");
+    values_["wall_reflections"] = sim.counter_total("wall_reflections");
+  }
+  if (case_.splitting.enabled) values_["splits_total"] = sim.counter_total("splits");
+  if (case_.merging.enabled) values_["merges_total"] = sim.counter_total("merges");
+  const auto gone = sim.lost();
+  values_["lost_particles"] = static_cast<double>(gone.particles);
+  values_["lost_mass"] = gone.mass;
 }
 
 void case_metrics::probes(simulation& /*sim*/, double t) {

@@ -4,9 +4,12 @@
 /// `metrics.json` (a flat object of snake_case names → numbers) plus CSVs of the profiles/series compared.
 ///
 /// Metrics (the suffix `_t<s>` marks values at an output time other than the final one):
-///  - with walls: wall_crossings (particle steps that crossed a wall segment; must be 0);
-///  - always: mass_relative_drift (max over outputs of |M(t) − M0|/M0; see open boundaries below), particles_initial, particles_final,
-///    virtual_particles, bed_particles;
+///  - with walls: wall_crossings (particle steps that crossed a wall segment; must be 0), wall_reflections
+///    (steps the integration stopped on the fluid side of a wall, systems/integration/leapfrog.hpp);
+///  - always: mass_relative_drift (max over outputs of |M(t) − M0|/M0; see open boundaries below),
+///    particles_initial (after the initialisation of the run, also after a restart), particles_final,
+///    virtual_particles, bed_particles, lost_particles and lost_mass (fluid removed other than through an
+///    open boundary: must be 0); the counts are the whole run's, carried across restarts;
 ///  - ritter / stoker (1-D dam breaks), over the particles with exact depth ≥ min_depth:
 ///    depth_mean_absolute_error, depth_mean_relative_error, depth_error_std_dev, and the same for speed;
 ///    the pointwise relative errors are averaged over the samples whose exact value is at least 5 % of its
@@ -55,6 +58,10 @@ class case_metrics {
   case_metrics(const case_config& c, std::string out_dir);
   /// Records the state at time `t` (call after initialisation with t = 0, and at each output stop).
   void observe(simulation& sim, double t, bool final);
+  /// Refreshes the values that count the whole run from the current state: particles_final, wall_crossings,
+  /// wall_reflections, splits_total, merges_total, lost_particles, lost_mass (observe() calls it; call it
+  /// before write_json() when a run stops between outputs, so metrics.json tells the final state).
+  void record_counts(simulation& sim);
   /// The metrics so far.
   const std::map<std::string, double>& values() const { return values_; }
   /// Writes metrics.json into the output directory; throws input_error if it cannot.

@@ -55,3 +55,7 @@ add_test(NAME app_custom_pipeline COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:c
 add_test(NAME cli_gauges_across_restart COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:swsph>
          -DCASE=${SWSPH_CASES}/box_obstacle/case.toml -DOUT=${CMAKE_CURRENT_BINARY_DIR}/out_gauge_restart
          -P ${CMAKE_CURRENT_SOURCE_DIR}/check_gauge_restart.cmake)
+# Water lost (particles run off the bed): exit status 4, "mass_conserved": false, lost_mass logged.
+add_test(NAME cli_lost_water_fails COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:swsph>
+         -DCASE=${CMAKE_CURRENT_SOURCE_DIR}/lost_water.toml -DOUT=${CMAKE_CURRENT_BINARY_DIR}/out_lost_water
+         -P ${CMAKE_CURRENT_SOURCE_DIR}/check_lost_water.cmake)

@@ -105,3 +105,19 @@ swsph_case_test(channel_supercritical channel_supercritical/case.toml CHECKS
 # than the solid box except H4 (within 0.2 points), mass exact, no wall crossing.
 swsph_case_test(box_obstacle_bed_block box_obstacle/case_bed_block.toml LABEL validation CHECKS
   "h1_nmae<0.10" "h2_nmae<0.11" "h3_nmae<0.08" "h4_nmae<0.05" "wall_crossings<0.5" "mass_relative_drift<1e-12")
+
+# Stress suite (ctest -L stress; issue 14): set-ups that once let water through walls or lost it. Each runs under
+# every backend and must show no wall crossing, no lost particle and a mass balance <= 1e-12 (and exit 0: a run
+# that loses water exits 4). The quick ones are in the default suite; the slower ones also carry `validation`.
+function(swsph_stress_test name case)
+  cmake_parse_arguments(S "" "" "LABEL;ARGS;CHECKS" ${ARGN})
+  foreach(backend serial openmp tbb)
+    swsph_case_test(stress_${name}_${backend} ../tests/data/stress/${case} LABEL stress ${S_LABEL}
+      ARGS --backend ${backend} --threads 2 ${S_ARGS} CHECKS
+      "wall_crossings<0.5" "lost_particles<0.5" "mass_relative_drift<1e-12" ${S_CHECKS})
+  endforeach()
+endfunction()
+# A 1-D reservoir sloshing between two walls over a hump for 60 s (2 s per run).
+swsph_stress_test(reservoir_1d reservoir_1d.toml)
+# A 0.02 m layer at 0.05 m spacing through a gated flume to its closed end wall (40 s per run here).
+swsph_stress_test(thin_flume thin_flume.toml LABEL validation)

@@ -13,6 +13,8 @@
 #include <vector>
 
 #include "engine/error.hpp"
+#include "engine/profiler.hpp"
+#include "systems/boundaries/wall_grid.hpp"
 #include "systems/integration/leapfrog.hpp"
 #include "systems/timestep/cfl_timestep.hpp"
 #include "solver_test_world.hpp"
@@ -246,5 +248,79 @@ TEST_CASE("cfl_timestep takes the minimum over particles and names the particle 
     const auto msg = error_of([&] { cfl.s->run_step(w); });
     CAPTURE(msg);
     CHECK(msg.find("id " + std::to_string(id)) != std::string::npos);
+  }
+}
+
+// Wall guard (systems/integration/leapfrog.hpp): a drift that would cross a wall ends δ = 0.2Δv on the fluid
+// side of the first wall met, the normal velocity into the wall is removed and the tangential one kept; at a
+// concave corner the particle stays where it was; steps that meet no wall are untouched.
+TEST_CASE("leapfrog's wall guard stops a crossing drift on the fluid side and removes the normal velocity") {
+  // Walls: x = 1 (Δv 0.05) from y = -5 to 5, and y = 1 (Δv 0.05) from x = -5 to 1: a concave corner at (1, 1).
+  const std::vector<systems::wall_line> walls{{1.0, -5.0, 1.0, 5.0, 0.05}, {-5.0, 1.0, 1.0, 1.0, 0.05}};
+  for (auto [backend, threads] : test::all_runs()) {
+    CAPTURE(engine::backend_name(backend));
+    CAPTURE(threads);
+    engine::world w;
+    test::put_settings(w, {});
+    auto& f = test::add_fluid(w, 3);
+    w.emplace<systems::wall_grid>(systems::wall_grid_resource, walls);
+    // 0: heads through x = 1 at 45° (0.95, 0) → (1.15, 0.2); 1: into the corner, (0.98, 0.98) → (1.08, 1.08);
+    // 2: parallel to the wall, no hit.
+    const real px[] = {0.95, 0.98, 0.5}, py[] = {0.0, 0.98, 0.0}, pu[] = {2.0, 1.0, 0.0}, pv[] = {2.0, 1.0, 1.0};
+    for (std::size_t i = 0; i < 3; ++i) {
+      f.get<position_x>()[i] = px[i];
+      f.get<position_y>()[i] = py[i];
+      f.get<velocity_x>()[i] = f.get<half_velocity_x>()[i] = pu[i];
+      f.get<velocity_y>()[i] = f.get<half_velocity_y>()[i] = pv[i];
+    }
+    engine::profiler prof;
+    stepper st(w, backend, threads, std::in_place_type<systems::leapfrog>, true);
+    st.s->add_observer(&prof);
+    w.clock().dt = 0.1;
+    st.s->run_step(w);
+    auto x = f.get<position_x>(), y = f.get<position_y>();
+    auto u = f.get<velocity_x>(), v = f.get<velocity_y>(), hu = f.get<half_velocity_x>(), hv = f.get<half_velocity_y>();
+    // 0: meets x = 1 at y = 0.05 (t = 0.25), ends at (1 − 0.01, 0.05) with u = 0, v = 2.
+    CHECK(x[0] == doctest::Approx(0.99));
+    CHECK(y[0] == doctest::Approx(0.05));
+    CHECK(u[0] == 0);
+    CHECK(hu[0] == 0);
+    CHECK(v[0] == doctest::Approx(2.0));
+    CHECK(hv[0] == doctest::Approx(2.0));
+    // 1: moving back from x = 1 by δ would still cross y = 1: it stays at its start, u = 0 (x = 1's normal).
+    CHECK(x[1] == doctest::Approx(0.98));
+    CHECK(y[1] == doctest::Approx(0.98));
+    CHECK(u[1] == 0);
+    // 2: untouched drift.
+    CHECK(x[2] == doctest::Approx(0.5));
+    CHECK(y[2] == doctest::Approx(0.1));
+    CHECK(f.get<step_start_x>()[2] == doctest::Approx(0.5));
+    CHECK(f.get<step_start_y>()[2] == doctest::Approx(0.0));
+    REQUIRE(prof.counters().count("wall_reflections") == 1);
+    CHECK(prof.counters().at("wall_reflections").total == 2);
+    // Every end point is on the fluid side of both walls.
+    for (std::size_t i = 0; i < 3; ++i) {
+      CHECK(x[i] < 1.0);
+      CHECK(y[i] < 1.0);
+    }
+  }
+}
+
+TEST_CASE("leapfrog's wall guard in 1-D: a particle driven through a wall point stops 0.2 dv inside") {
+  for (auto [backend, threads] : test::all_runs()) {
+    CAPTURE(engine::backend_name(backend));
+    engine::world w;
+    test::put_settings(w, {});
+    auto& f = test::add_fluid(w, 1);
+    w.emplace<systems::wall_grid>(systems::wall_grid_resource,
+                                  std::vector<systems::wall_line>{{0.0, 0.0, 0.0, 0.0, 0.025}});
+    f.get<position_x>()[0] = 0.01;
+    f.get<velocity_x>()[0] = f.get<half_velocity_x>()[0] = -1.0;
+    stepper st(w, backend, threads, std::in_place_type<systems::leapfrog>, true);
+    w.clock().dt = 0.05;
+    st.s->run_step(w);
+    CHECK(f.get<position_x>()[0] == doctest::Approx(0.005));
+    CHECK(f.get<velocity_x>()[0] == 0);
+    CHECK(f.get<half_velocity_x>()[0] == 0);
   }
 }

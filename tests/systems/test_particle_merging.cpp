@@ -11,7 +11,7 @@
 #include "components/particle.hpp"
 #include "components/shallow_water.hpp"
 #include "solver_test_world.hpp"
-#include "systems/boundaries/wall_crossing_check.hpp"
+#include "systems/boundaries/wall_grid.hpp"
 #include "systems/kernels/kernels.hpp"
 #include "systems/merging/particle_merging.hpp"
 
@@ -55,7 +55,7 @@ outcome run(engine::backend_kind b, int threads, bool wall) {
     v[i] = real(-0.1) * y[i];
     conc[i] = static_cast<real>(i % 5);
   }
-  if (wall) w.emplace<std::vector<systems::wall_line>>(systems::wall_segments_resource).push_back({0.5, 0.0, 0.5, 1.0});
+  if (wall) w.emplace<systems::wall_grid>(systems::wall_grid_resource, std::vector<systems::wall_line>{{0.5, 0.0, 0.5, 1.0, 0.05}});
   outcome before;
   for (std::size_t i = 0; i < f.size(); ++i) {
     before.mass += m[i];
