@@ -5,6 +5,8 @@
 
 #include <cmath>
 
+#include <spdlog/spdlog.h>
+
 #include "components/particle.hpp"
 #include "components/shallow_water.hpp"
 #include "engine/error.hpp"
@@ -19,7 +21,7 @@ void leapfrog::declare(engine::access& a) const {
   a.read<accel_x>("fluid").read<accel_y>("fluid").read<engine::particle_id>("fluid");
   a.write<position_x>("fluid").write<position_y>("fluid").write<velocity_x>("fluid").write<velocity_y>("fluid");
   a.write<half_velocity_x>("fluid").write<half_velocity_y>("fluid").write_resource("clock");
-  a.write<step_start_x>("fluid").write<step_start_y>("fluid");
+  a.write<step_start_x>("fluid").write<step_start_y>("fluid").read<depth>("fluid").read<smoothing_length>("fluid");
   if (walls_) a.read_resource(wall_grid_resource);
 }
 
@@ -83,10 +85,11 @@ void leapfrog::run(engine::step_context& ctx) {
   struct outcome {
     std::size_t bad;        // first non-finite particle (size if none)
     std::size_t reflected;  // drifts stopped at a wall
+    std::size_t first;      // the first of them (n if none)
   };
   const std::size_t n = x.size();
   const outcome r = engine::parallel_reduce(
-      ctx.par(), n, outcome{n, 0},
+      ctx.par(), n, outcome{n, 0, n},
       [&](std::size_t i) {
         hu[i] += kick * ax[i];
         hv[i] += kick * ay[i];
@@ -97,21 +100,31 @@ void leapfrog::run(engine::step_context& ctx) {
         x[i] += dt * hu[i];
         y[i] += dt * hv[i];
         const bool ok = std::isfinite(x[i]) && std::isfinite(y[i]) && std::isfinite(u[i]) && std::isfinite(v[i]);
-        if (!ok) return outcome{i, 0};
+        if (!ok) return outcome{i, 0, n};
         if (grid) {
           if (const auto hit = grid->first_hit(x0[i], y0[i], x[i], y[i])) {
             stop_at_wall(*grid, *hit, x[i], y[i], x0[i], y0[i], hu[i], hv[i], u[i], v[i]);
-            return outcome{n, 1};
+            return outcome{n, 1, i};
           }
         }
-        return outcome{n, 0};
+        return outcome{n, 0, n};
       },
-      [](outcome a, outcome b) { return outcome{std::min(a.bad, b.bad), a.reflected + b.reflected}; });
+      [](outcome a, outcome b) {
+        return outcome{std::min(a.bad, b.bad), a.reflected + b.reflected, std::min(a.first, b.first)};
+      });
   if (r.bad < n)
     throw engine::simulation_error("non-finite position or velocity of fluid particle id " + std::to_string(ids[r.bad]) +
                               " at t = " + std::to_string(clock.time) + " s (step " + std::to_string(clock.step) +
                               ", acceleration " + std::to_string(ax[r.bad]) + ", " + std::to_string(ay[r.bad]) + ")");
   if (grid) ctx.report("wall_reflections", static_cast<double>(r.reflected));
+  if (r.reflected && spdlog::should_log(spdlog::level::debug)) {
+    auto d = ctx.read<depth>("fluid");
+    auto h = ctx.read<smoothing_length>("fluid");
+    const std::size_t i = r.first;
+    spdlog::debug("wall guard: {} drift(s) stopped at a wall at t = {} s (step {}), e.g. fluid particle id {} at "
+                  "({}, {}), depth {} m, h {} m, velocity ({}, {})",
+                  r.reflected, clock.time, clock.step, ids[i], x[i], y[i], d[i], h[i], u[i], v[i]);
+  }
   clock.time += clock.dt;
   clock.dt_prev = clock.dt;
   ++clock.step;

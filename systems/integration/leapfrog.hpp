@@ -5,7 +5,8 @@
 ///   x^{n+1} = x^n + Δt^n û^{n+1/2};   then t += Δt^n, Δt^{n-1} ← Δt^n, step += 1.
 /// Depth and h are advanced by the depth system (predictor + Newton) at x^{n+1}.
 ///
-/// Reads:  fluid/accel_x, accel_y, particle_id; with walls the resource walls/grid.
+/// Reads:  fluid/accel_x, accel_y, particle_id, depth, smoothing_length (for the debug log of the guard); with
+///         walls the resource walls/grid.
 /// Writes: fluid/position_x, position_y, velocity_x, velocity_y, half_velocity_x, half_velocity_y,
 ///         step_start_x, step_start_y (x^n, for the wall-crossing check); clock.
 /// Phase:  integrate.   Timing group: A(t).
@@ -19,7 +20,8 @@
 /// x^n, and the normal components of û and u that point into the wall are **removed** (set to 0; the
 /// tangential ones are kept: an inelastic, free-slip stop rather than a reflection, which at a corner could
 /// send the particle into the other wall). If that end point would itself cross a wall (a concave corner),
-/// the particle stays at x^n. Each such step is counted as the counter `wall_reflections`. Particles are
+/// the particle stays at x^n. Each such step is counted as the counter `wall_reflections` (and logged at
+/// --log-level debug with one of the particles). Particles are
 /// never deleted for reaching a wall. In 1-D the walls are points and the normal is ±1.
 
 #include "engine/system.hpp"

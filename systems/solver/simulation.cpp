@@ -406,7 +406,18 @@ void simulation::initialise() {
     for (std::size_t i = 0; i < fluid.size(); ++i) amax = std::max(amax, static_cast<double>(m[i] / rho[i]));
     if (case_.splitting.enabled && step_.contains("particle_splitting")) {
       auto& node = step_.nodes()[step_.index_of("particle_splitting")];
-      static_cast<particle_splitting&>(*node.sys).settings().area_max0 = amax;
+      auto& ss = static_cast<particle_splitting&>(*node.sys).settings();
+      ss.area_max0 = amax;
+      // Each block's own reference: the largest initial area among the particles of its lattice area.
+      auto lattice = fluid.get<area>();
+      ss.block_area_max.clear();
+      for (std::size_t i = 0; i < fluid.size(); ++i) {
+        const double a = lattice[i], ai = static_cast<double>(m[i] / rho[i]);
+        auto it = std::find_if(ss.block_area_max.begin(), ss.block_area_max.end(),
+                               [&](const auto& e) { return e.first == a; });
+        if (it == ss.block_area_max.end()) ss.block_area_max.emplace_back(a, ai);
+        else it->second = std::max(it->second, ai);
+      }
     }
     if (case_.merging.enabled && step_.contains("particle_merging")) {
       auto& node = step_.nodes()[step_.index_of("particle_merging")];

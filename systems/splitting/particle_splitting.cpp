@@ -8,6 +8,7 @@
 
 #include "components/particle.hpp"
 #include "components/shallow_water.hpp"
+#include "engine/binary_io.hpp"
 #include "engine/step_context.hpp"
 #include "engine/world.hpp"
 #include "systems/boundaries/wall_grid.hpp"
@@ -35,12 +36,13 @@ void particle_splitting::run(engine::step_context& ctx) {
   candidates_.clear();
   {
     auto x = f.get<position_x>(), y = f.get<position_y>(), m = f.get<mass>(), d = f.get<depth>();
+    auto lattice = f.get<area>();
     for (std::uint32_t i = 0; i < f.size(); ++i) {
       if (!(d[i] > settings_.min_depth)) continue;
-      const double area = m[i] / (rho_w * d[i]);
+      const double a = m[i] / (rho_w * d[i]);
       for (const auto& z : settings_.zones)
         if (x[i] > z.x_min && x[i] < z.x_max && y[i] > z.y_min && y[i] < z.y_max) {
-          if (area > z.area_ratio * settings_.area_max0) candidates_.push_back(i);
+          if (a > z.area_ratio * settings_.reference_area(lattice[i])) candidates_.push_back(i);
           break;
         }
     }
@@ -58,8 +60,10 @@ void particle_splitting::run(engine::step_context& ctx) {
       bool blocked = false;
       for (int k = 0; k < 6 && !blocked; ++k) {
         const double th = th0 + k * std::numbers::pi / 3;
-        // Test a little beyond the daughter (its own support must not straddle the wall either).
-        blocked = walls->crosses(xP0, yP0, xP0 + 1.5 * reach0 * std::cos(th), yP0 + 1.5 * reach0 * std::sin(th));
+        // Test a little beyond the daughter (its own support must not straddle the wall either), and keep
+        // every daughter at least half the daughters' spacing from any wall.
+        blocked = walls->crosses(xP0, yP0, xP0 + 1.5 * reach0 * std::cos(th), yP0 + 1.5 * reach0 * std::sin(th)) ||
+                  walls->near(xP0 + reach0 * std::cos(th), yP0 + reach0 * std::sin(th), 0.5 * reach0);
       }
       if (blocked) {
         ++skipped;
@@ -104,13 +108,24 @@ void particle_splitting::run(engine::step_context& ctx) {
 }
 
 void particle_splitting::save_state(std::ostream& os) const {
-  os.write(reinterpret_cast<const char*>(&settings_.area_max0), sizeof(double));
-  os.write(reinterpret_cast<const char*>(&total_), sizeof(total_));
+  engine::put_binary(os, settings_.area_max0);
+  engine::put_binary(os, total_);
+  engine::put_binary<std::uint64_t>(os, settings_.block_area_max.size());
+  for (const auto& [a, amax] : settings_.block_area_max) {
+    engine::put_binary(os, a);
+    engine::put_binary(os, amax);
+  }
 }
 
 void particle_splitting::load_state(std::istream& is) {
-  is.read(reinterpret_cast<char*>(&settings_.area_max0), sizeof(double));
-  is.read(reinterpret_cast<char*>(&total_), sizeof(total_));
+  settings_.area_max0 = engine::take_binary<double>(is);
+  total_ = engine::take_binary<std::uint64_t>(is);
+  const auto n = engine::take_binary<std::uint64_t>(is);
+  settings_.block_area_max.clear();
+  for (std::uint64_t k = 0; k < n && is; ++k) {
+    const auto a = engine::take_binary<double>(is);
+    settings_.block_area_max.emplace_back(a, engine::take_binary<double>(is));
+  }
 }
 
 void split_velocity::declare(engine::access& a) const {

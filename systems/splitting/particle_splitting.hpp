@@ -5,7 +5,10 @@
 ///
 /// `particle_splitting` — structural (barrier), phase topology, timing group A(t). After the drift, a fluid
 /// particle splits if it lies strictly inside a refinement zone, d > d_min and its area m/(ρ_w d) exceeds
-/// the zone's ratio × the largest initial area. The parent becomes the centre daughter; six clones
+/// the zone's ratio × its own reference area: the largest initial area among the particles of its block
+/// (blocks of equal spacing count as one; daughters keep their parent's), so blocks of different spacing
+/// refine on their own terms (issue 14; the seed uses the largest initial area of the whole fluid, which is
+/// the same for a single block). The parent becomes the centre daughter; six clones
 /// (`clone_row`, so every column — plug-in columns included — is inherited) are placed at
 /// x_P + ε h_P (cos θ_k, sin θ_k), θ_k = θ0 + kπ/3, θ0 = atan2(v, u) if |u| or |v| > 1e-3 m/s, else 0.
 /// Masses: vertex 0.136882287617319 m_P; centre m_P − 6·vertex (see the choice below); h ← α h_P,
@@ -19,8 +22,9 @@
 /// Reads: fluid/depth, density, mass, particle_id; writes fluid/velocity_x, velocity_y, half_velocity_x,
 /// half_velocity_y and resource splitting/families (cleared).
 ///
-/// Choices (scheme.md §17, §21.10): a candidate whose hexagon (1.5 ε h_P around it) would cross a wall is
-/// not split (reported as splits_skipped_near_wall): at the convex corners of a thin dam daughters were
+/// Choices (scheme.md §17, §21.10): a candidate whose hexagon (1.5 ε h_P around it) would cross a wall, or
+/// one of whose daughters would lie closer than ½ ε h_P (half the daughters' spacing) to a wall, is not split
+/// (reported as splits_skipped_near_wall): at the convex corners of a thin dam daughters were
 /// otherwise created inside the wall and leaked (seen on dbdb at 0.010 m); the published mass fractions sum to 1 − 5.08e-7; the remainder is given
 /// to the centre daughter so every split conserves mass to round-off. Every daughter's reference mass is
 /// set consistently (vertex m_P, centre keeps its own, as in the code — it only scales image masses).
@@ -46,7 +50,17 @@ struct splitting_settings {
   double eta = 0.4;          ///< daughter distance ε (× h_P)
   double alpha = 0.9;        ///< smoothing ratio α_s
   double min_depth = 1e-4;   ///< no split at or below this depth [m]
-  double area_max0 = 0;      ///< largest initial particle area (set at initialisation)
+  double area_max0 = 0;      ///< largest initial particle area of the whole fluid (set at initialisation)
+  /// Per lattice area (the fluid `area` column: a block's Δ², or Δ in 1-D, inherited by daughters), the
+  /// largest initial area m/ρ of the particles with it: each particle's own reference area. A particle whose
+  /// lattice area is not listed (e.g. fluid from an inflow) uses area_max0.
+  std::vector<std::pair<double, double>> block_area_max;
+  /// The reference area of a particle with lattice area `a`.
+  double reference_area(double a) const {
+    for (const auto& [lattice, amax] : block_area_max)
+      if (lattice == a) return amax;
+    return area_max0;
+  }
   std::vector<refinement_zone> zones;  ///< refinement zones
 };
 

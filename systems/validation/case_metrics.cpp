@@ -250,24 +250,28 @@ void case_metrics::compare_gauges() {
     double sum = 0, peak_e = 0, peak_c = 0;
     std::size_t n = 0;
     double arrive_e = -1, arrive_c = -1;
+    // Arrival: the first time the depth rises arrival_depth above its initial value (a gauge that starts dry
+    // or below arrival_depth: the first time it exceeds arrival_depth), measured and computed alike.
+    const double dz = case_.reference.arrival_depth;
+    auto threshold = [dz](double initial) { return initial > dz ? initial + dz : dz; };
+    const double e_on = data.empty() ? dz : threshold(data.front()[col]);
+    const double c_on = threshold(gauge_rows_.front()[1 + gauge_stride() * g]);
     for (const auto& r : data) {
       if (r[0] > t_end) break;
       const double e = r[col], c = computed(r[0]);
       sum += std::abs(c - e);
       peak_e = std::max(peak_e, e);
       ++n;
-      if (arrive_e < 0 && e > case_.reference.arrival_depth) arrive_e = r[0];
+      if (arrive_e < 0 && e > e_on) arrive_e = r[0];
     }
     for (const auto& r : gauge_rows_) {
       peak_c = std::max(peak_c, r[1 + gauge_stride() * g]);
-      if (arrive_c < 0 && r[1 + gauge_stride() * g] > case_.reference.arrival_depth) arrive_c = r[0];
+      if (arrive_c < 0 && r[1 + gauge_stride() * g] > c_on) arrive_c = r[0];
     }
     values_[name + "_nmae"] = n && peak_e > 0 ? sum / static_cast<double>(n) / peak_e : 0.0;
     values_[name + "_peak_error"] = peak_e > 0 ? (peak_c - peak_e) / peak_e : 0.0;
-    const bool dry_start = !data.empty() && data.front()[col] <= case_.reference.arrival_depth;
-    if (dry_start)
-      values_[name + "_arrival_error_s"] =
-          (arrive_c >= 0 && arrive_e >= 0) ? arrive_c - arrive_e : std::numeric_limits<double>::quiet_NaN();
+    values_[name + "_arrival_error_s"] =
+        (arrive_c >= 0 && arrive_e >= 0) ? arrive_c - arrive_e : std::numeric_limits<double>::quiet_NaN();
   }
 }
 

@@ -28,8 +28,9 @@
 ///    either particle_count.csv;
 ///  - gauges (measured series): per gauge <name>_nmae (mean |c − e| over the measured samples in the run's
 ///    time span, c linearly interpolated from the outputs, divided by the measured peak), <name>_peak_error
-///    ((max c − max e)/max e), <name>_arrival_error_s (first time the depth exceeds arrival_depth, computed −
-///    measured; only for gauges dry at t = 0);
+///    ((max c − max e)/max e), <name>_arrival_error_s (computed − measured arrival: the first time the depth
+///    rises arrival_depth above its initial value, or exceeds arrival_depth for a gauge that starts dry or
+///    shallower than that; null if either never arrives);
 ///  - thacker: centre_depth_max_relative_error, centre_speed_max_error (m/s) over the outputs, against the
 ///    exact solution; surface_plane_rms_residual (plane fit of η over particles deeper than 5 % of h0, max
 ///    over outputs); min_depth; CSV centre_series.csv;

@@ -34,6 +34,7 @@ inline engine::particle_store& add_fluid(engine::world& w, std::size_t n) {
   f.add<mass>();
   f.add<step_start_x>();
   f.add<step_start_y>();
+  f.add<area>();
   f.add<reference_mass>();
   f.add<smoothing_length>();
   f.add<reference_smoothing_length>();

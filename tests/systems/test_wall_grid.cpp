@@ -3,6 +3,7 @@
 // the same answers of near(), and the exact 1-D point test.
 #include <doctest/doctest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <random>
