@@ -33,6 +33,7 @@
 #include "systems/boundaries/open_boundary_motion.hpp"
 #include "systems/boundaries/open_boundary_state.hpp"
 #include "systems/boundaries/wall_crossing_check.hpp"
+#include "systems/boundaries/wall_grid.hpp"
 #include "systems/timestep/cfl_timestep.hpp"
 
 namespace swsph::systems {
@@ -120,7 +121,7 @@ void register_solver_systems(engine::system_registry& r) {
   r.add({"cfl_timestep", "CFL time step with wall limit, landing on output times (seed eq. 10)", "builtin",
          [](const engine::parameters& p) { return std::make_unique<cfl_timestep>(flag(p, "walls")); }});
   r.add({"leapfrog", "variable-step leap-frog kick and drift (seed eq. 9)", "builtin",
-         [](const engine::parameters&) { return std::make_unique<leapfrog>(); }});
+         [](const engine::parameters& p) { return std::make_unique<leapfrog>(flag(p, "walls")); }});
   r.add({"particle_splitting", "7-daughter hexagonal splitting in refinement zones (Vacondio et al. 2012)",
          "builtin", [](const engine::parameters& p) {
            splitting_settings s;
@@ -244,9 +245,9 @@ engine::pipeline_recipe simulation::make_recipe(bool initialisation) {
       names.emplace_back(n);
   if (!initialisation && has_open_boundaries())
     for (const char* n : {"open_boundary_motion", "open_boundary_exchange"}) names.emplace_back(n);
-  if (!initialisation && has_walls()) names.emplace_back("wall_crossing_check");
   if (split) names.emplace_back("particle_splitting");
   if (merge) names.emplace_back("particle_merging");
+  if (!initialisation && has_walls()) names.emplace_back("wall_crossing_check");  // after the topology changes
   for (const char* n : {"cell_sort", "neighbour_search"}) names.emplace_back(n);
   if (has_bed()) names.emplace_back("bed_interpolation");
   names.emplace_back("depth_newton");
@@ -275,6 +276,8 @@ engine::pipeline simulation::make_pipeline(bool initialisation) {
 
 void add_solver_fluid_columns(engine::particle_store& fluid) {
   fluid.add<mass>();
+  fluid.add<step_start_x>();
+  fluid.add<step_start_y>();
   fluid.add<reference_mass>();
   fluid.add<density>();
   fluid.add<depth>();
@@ -412,7 +415,18 @@ void simulation::initialise() {
     for (std::size_t i = 0; i < fluid.size(); ++i) amax = std::max(amax, static_cast<double>(m[i] / rho[i]));
     if (case_.splitting.enabled && step_.contains("particle_splitting")) {
       auto& node = step_.nodes()[step_.index_of("particle_splitting")];
-      static_cast<particle_splitting&>(*node.sys).settings().area_max0 = amax;
+      auto& ss = static_cast<particle_splitting&>(*node.sys).settings();
+      ss.area_max0 = amax;
+      // Each block's own reference: the largest initial area among the particles of its lattice area.
+      auto lattice = fluid.get<area>();
+      ss.block_area_max.clear();
+      for (std::size_t i = 0; i < fluid.size(); ++i) {
+        const double a = lattice[i], ai = static_cast<double>(m[i] / rho[i]);
+        auto it = std::find_if(ss.block_area_max.begin(), ss.block_area_max.end(),
+                               [&](const auto& e) { return e.first == a; });
+        if (it == ss.block_area_max.end()) ss.block_area_max.emplace_back(a, ai);
+        else it->second = std::max(it->second, ai);
+      }
     }
     if (case_.merging.enabled && step_.contains("particle_merging")) {
       auto& node = step_.nodes()[step_.index_of("particle_merging")];
@@ -467,6 +481,18 @@ double simulation::total_mass() {
   return engine::parallel_reduce(
       scheduler_->par(), m.size(), 0.0, [&](std::size_t i) { return static_cast<double>(m[i]); },
       [](double a, double b) { return a + b; });
+}
+
+lost_fluid simulation::lost() const {
+  if (!world_.has(lost_fluid_resource)) return {};
+  return const_cast<engine::world&>(world_).get<lost_fluid>(lost_fluid_resource);
+}
+
+double simulation::counter_total(const std::string& name) const {
+  double v = 0;
+  if (auto it = carried_counters_.find(name); it != carried_counters_.end()) v += it->second;
+  if (auto it = profiler_.counters().find(name); it != profiler_.counters().end()) v += it->second.total;
+  return v;
 }
 
 std::pair<double, double> simulation::open_boundary_mass() const {

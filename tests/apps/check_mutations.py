@@ -2,7 +2,7 @@
 """Mutation test of the case reader and set-up: mutates the bundled cases (cases/*/case.toml) with a fixed seed
 (delete a key or a table, a value of the wrong type, zero, negative, huge, NaN or infinite, truncation, a
 duplicated table) and runs each mutant briefly. Every mutant must either be rejected with exit 2 and a message
-naming the mutant file, or run to a designed end (0, or 3 for an invalid state) within the time bound: never a
+naming the mutant file, or run to a designed end (0, 3 for an invalid state, 4 for lost water) within the time bound: never a
 signal, an internal error (exit 1), a bad_alloc, or a hang.
 Usage: check_mutations.py SWSPH CASES_DIR OUT_DIR [MUTANTS [SEED]]"""
 import os
@@ -18,7 +18,7 @@ count = int(sys.argv[4]) if len(sys.argv) > 4 else 40
 seed = int(sys.argv[5]) if len(sys.argv) > 5 else 17
 time_bound = 60  # seconds per mutant; a brief run takes well under one
 rng = random.Random(seed)
-ok_status = {0: "ran", 2: "rejected", 3: "invalid state"}
+ok_status = {0: "ran", 2: "rejected", 3: "invalid state", 4: "lost water"}
 
 
 def entries(text):
