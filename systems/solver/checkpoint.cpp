@@ -1,6 +1,7 @@
 /// \file checkpoint.cpp
 /// The simulation's checkpoints (engine/checkpoint_io.hpp holds the container): sections `case` (file name,
-/// text, overrides), `clock` (clock, solver settings, the caller's value), `pipeline` (the step systems' names),
+/// text, overrides), `clock` (clock, solver settings, the caller's value), `record` (lost fluid, initial count
+/// and mass, counter totals), `pipeline` (the step systems' names),
 /// `system/NAME` (each step system's own state), `sets` (set names), each set's sections
 /// (particle_store::save), `lists` (names) and `list/NAME` (the neighbour lists the next step's forces read,
 /// built at the end of the last step), then `end`. Every restored list is checked against its sets: offsets
@@ -10,6 +11,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <map>
 #include <sstream>
 
 #include "components/neighbours.hpp"
@@ -85,6 +87,16 @@ void simulation::save_checkpoint(const std::string& path, double extra) const {
       out.section("clock", s);
     }
     {
+      // The run's record: lost fluid, the initial particle count and mass, every counter's total so far.
+      engine::section_builder s;
+      s.put(lost()).put<std::uint64_t>(initial_particles_).put(initial_mass_);
+      std::map<std::string, double> totals = carried_counters_;
+      for (const auto& [name, c] : profiler_.counters()) totals[name] += c.total;
+      s.put<std::uint64_t>(totals.size());
+      for (const auto& [name, v] : totals) s.put_string(name).put(v);
+      out.section("record", s);
+    }
+    {
       engine::section_builder s;
       s.put<std::uint64_t>(step_.nodes().size());
       for (const auto& n : step_.nodes()) s.put_string(n.sys->name());
@@ -157,7 +169,23 @@ double simulation::restore(const std::string& path) {
     w.clock() = clock;
     w.get<solver_settings>(settings_resource) = settings;
   }
+  lost_fluid gone;
+  {
+    auto s = r.next("record");
+    gone = s.take<lost_fluid>();
+    initial_particles_ = s.take<std::uint64_t>();
+    initial_mass_ = s.take<double>();
+    carried_counters_.clear();
+    const auto n = s.take_count(sizeof(std::uint64_t) + sizeof(double));
+    for (std::uint64_t k = 0; k < n; ++k) {
+      const auto name = s.take_string(255);
+      carried_counters_[name] = s.take<double>();
+    }
+    s.expect_end();
+  }
   finish_setup();
+  if (!world_.has(lost_fluid_resource)) world_.emplace<lost_fluid>(lost_fluid_resource);
+  world_.get<lost_fluid>(lost_fluid_resource) = gone;
   {
     auto s = r.next("pipeline");
     const auto n = s.take_count(sizeof(std::uint64_t));

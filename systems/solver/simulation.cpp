@@ -322,8 +322,9 @@ void simulation::create_sets(std::vector<std::pair<bool, double>>* init) {
   if (has_walls()) {
     generate_walls(case_, world_.add_set("virtual"));
     check_interrupt("wall particles");
-    auto& lines = world_.emplace<std::vector<wall_line>>(wall_segments_resource);
-    for (const auto& w : case_.walls) lines.push_back({w.x0, w.y0, w.x1, w.y1});
+    std::vector<wall_line> lines;
+    for (const auto& w : case_.walls) lines.push_back({w.x0, w.y0, w.x1, w.y1, w.spacing});
+    world_.emplace<wall_grid>(wall_grid_resource, std::move(lines));
   }
   if (has_open_boundaries()) {
     auto& buffer = world_.add_set(std::string(sets::open_boundary));
