@@ -23,6 +23,7 @@ find_package(CLI11 REQUIRED)
 find_package(tomlplusplus REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(Boost REQUIRED)  # header-only Boost.Geometry (set-up geometry)
+find_package(GDAL REQUIRED)   # rasters in (set-up) and out; linked only by swsph_setup_gdal
 if(SWSPH_BUILD_TESTS)
   find_package(doctest REQUIRED)
 endif()

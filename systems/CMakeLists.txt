@@ -48,5 +48,8 @@ add_library(swsph_systems STATIC
   validation/case_metrics.cpp)
 target_link_libraries(swsph_systems PUBLIC swsph_engine Eigen3::Eigen tomlplusplus::tomlplusplus spdlog::spdlog
   nlohmann_json::nlohmann_json)
-target_link_libraries(swsph_systems PRIVATE Boost::headers)
+target_link_libraries(swsph_systems PRIVATE Boost::headers swsph_setup_gdal)
+# The only code that includes GDAL: raster reading of the set-up (its headers are GDAL-free).
+add_library(swsph_setup_gdal STATIC setup/raster/raster_grid.cpp)
+target_link_libraries(swsph_setup_gdal PUBLIC swsph_options PRIVATE GDAL::GDAL)
 add_subdirectory(plugins)

@@ -18,7 +18,7 @@
 ///                (0.01: re-sort after a split/exchange that created more than this share of rows; 0 = after
 ///                every structural change), search_skin (1.1),
 ///                h_cap_factor (4: h <= h_cap_factor·h0)
-///   [bed]        profile = flat | plane | blocks | cosine_hump | paraboloid | file; spacing (m); h_over_dx (c_b, 1.2);
+///   [bed]        profile = flat | plane | blocks | cosine_hump | paraboloid | file | raster; spacing (m); h_over_dx (c_b, 1.2);
 ///                manning (0); x, y = extent (default: the domain plus two spacings); particles (flat only,
 ///                default false: a flat bed is applied exactly without bed particles; true generates them as
 ///                the seed does, same results up to round-off, slower);
@@ -28,7 +28,10 @@
 ///                cosine_hump: centre, width, height (b = height/2·(1 + cos(2π(x−centre)/width))
 ///                for |x − centre| < width/2, in x); paraboloid: centre = [x, y], radius (a), height (z0)
 ///                (b = z0 r²/a²); file: file = "bed.csv" (columns x, y, elevation, manning, spacing; relative to
-///                the case)
+///                the case); raster: file = "dem.tif" (any raster GDAL opens: GeoTIFF, ESRI ASCII, ...; relative
+///                to the case), band (1), spacing (absent: one bed particle at the centre of every valid cell,
+///                area = the cell's; given: a square lattice from the raster's corner, bilinear between valid
+///                cell centres, points next to nodata left out), manning (constant)
 ///   [[fluid]]    a region, one of: a rectangle x = [min, max], y = [min, max] (2-D); polygon = [[x, y], ...]
 ///                (2-D, >= 3 points, either winding, closed implicitly, not self-intersecting); a circle centre =
 ///                [x, y], radius (2-D). spacing (> 0), depth (>= 0) or surface (m, a number, or for a rectangle
@@ -128,7 +131,7 @@ struct wall_outline {
 /// The bed definition.
 struct bed_config {
   std::string profile;                     ///< flat | plane | blocks | cosine_hump | paraboloid | file
-  double spacing = 0;                      ///< bed particle spacing
+  double spacing = 0;                      ///< bed particle spacing (raster: 0 = one particle per valid cell)
   double h_over_dx = 1.2;                  ///< c_b
   double manning = 0;                      ///< n
   double x_min = 0, x_max = 0, y_min = 0, y_max = 0;  ///< extent
@@ -136,7 +139,8 @@ struct bed_config {
   double slope_x = 0, slope_y = 0;         ///< plane: ∂b/∂x, ∂b/∂y
   double centre_x = 0, centre_y = 0;       ///< hump (x) / paraboloid centre
   double width = 0, height = 0, radius = 0;  ///< hump width/height; paraboloid radius a and height z0
-  std::string file;                        ///< file profile: path resolved against the case folder
+  std::string file;                        ///< file / raster profile: path resolved against the case folder
+  int band = 1;                            ///< raster profile: the band (1-based)
   bool particles = false;                  ///< flat: generate bed particles anyway (as the seed does)
   /// blocks: rectangles raised by `height` above the base elevation (overtoppable obstacles).
   struct block {

@@ -15,6 +15,7 @@
 #include "engine/error.hpp"
 #include "systems/setup/geometry/clipping.hpp"
 #include "systems/setup/geometry/lattice.hpp"
+#include "systems/setup/raster/raster_grid.hpp"
 
 namespace swsph::systems {
 
@@ -186,6 +187,45 @@ void add_bed_columns(engine::particle_store& bed) {
 }
 }  // namespace
 
+namespace {
+/// A raster bed (2-D): one particle per valid cell at its centre, or a square lattice at `spacing` from the
+/// raster's corner with bilinear elevations (points whose four surrounding centres are not all valid are left out).
+void generate_raster_bed(const case_config& c, engine::particle_store& bed) {
+  const auto& b = *c.bed;
+  raster::raster_grid g;
+  try {
+    g = raster::read_raster(b.file, b.band);
+  } catch (const std::runtime_error& e) {
+    throw engine::input_error(e.what());
+  }
+  auto add = [&](double px, double py, double elevation, double cell) {
+    const auto k = bed.append(1);
+    bed.get<position_x>()[k] = static_cast<real>(px);
+    bed.get<position_y>()[k] = static_cast<real>(py);
+    bed.get<bed_elevation>()[k] = static_cast<real>(elevation);
+    bed.get<manning>()[k] = static_cast<real>(b.manning);
+    bed.get<smoothing_length>()[k] = static_cast<real>(b.h_over_dx * std::sqrt(cell));
+    bed.get<area>()[k] = static_cast<real>(cell);
+  };
+  if (b.spacing == 0) {
+    for (int j = 0; j < g.ny; ++j)
+      for (int i = 0; i < g.nx; ++i)
+        if (g.valid(i, j)) {
+          const auto [px, py] = g.centre(i, j);
+          add(px, py, g.at(i, j), g.cell_area());
+        }
+  } else {
+    const double x0 = g.transform[0], x1 = x0 + g.nx * g.transform[1];
+    const double y0 = g.transform[3], y1 = y0 + g.ny * g.transform[5];
+    const geometry::lattice_rule rule{geometry::lattice_kind::square, b.spacing, {std::min(x0, x1), std::min(y0, y1)}};
+    const auto pts = rule.points({std::min(x0, x1), std::max(x0, x1), std::min(y0, y1), std::max(y0, y1)},
+                                 [&](geometry::point p) { return g.bilinear(p.x, p.y).has_value(); });
+    for (const auto& p : pts) add(p.x, p.y, *g.bilinear(p.x, p.y), rule.cell_area());
+  }
+  if (bed.size() == 0) throw engine::input_error("raster '" + b.file + "' holds no valid cell");
+}
+}  // namespace
+
 void generate_bed(const case_config& c, engine::particle_store& bed) {
   const auto& b = *c.bed;
   add_bed_columns(bed);
@@ -214,6 +254,10 @@ void generate_bed(const case_config& c, engine::particle_store& bed) {
       bed.get<area>()[k] = static_cast<real>(c.dimension == 2 ? ps * ps : ps);
     }
     if (bed.size() == 0) throw engine::input_error("bed file '" + b.file + "' holds no particles");
+    return;
+  }
+  if (b.profile == "raster") {
+    generate_raster_bed(c, bed);
     return;
   }
   const bool two_d = c.dimension == 2;

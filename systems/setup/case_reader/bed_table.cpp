@@ -15,16 +15,21 @@ void read_bed_table(const std::string& path, const toml::table& tab, case_config
   bed_config b;
   b.profile = t.text("profile").value_or("");
   if (b.profile != "flat" && b.profile != "plane" && b.profile != "blocks" && b.profile != "cosine_hump" &&
-      b.profile != "paraboloid" && b.profile != "file")
-    t.fail("profile", "flat, plane, blocks, cosine_hump, paraboloid or file, got '" + b.profile + "'");
+      b.profile != "paraboloid" && b.profile != "file" && b.profile != "raster")
+    t.fail("profile", "flat, plane, blocks, cosine_hump, paraboloid, file or raster, got '" + b.profile + "'");
   b.h_over_dx = t.positive("h_over_dx", 1.2);
   b.manning = read_nonneg(t, "manning", 0.0);
-  if (b.profile == "file") {
+  if (b.profile == "file" || b.profile == "raster") {
     auto f = t.text("file");
-    if (!f) t.fail("file", "a CSV file name (the key is missing)");
+    if (!f) t.fail("file", std::string(b.profile == "file" ? "a CSV" : "a raster") + " file name (the key is missing)");
     b.file = (fs::path(path).parent_path() / *f).string();
     if (!fs::exists(b.file, ec)) t.fail("file", "an existing file, but '" + b.file + "' does not exist");
-  } else {
+  }
+  if (b.profile == "raster") {
+    if (!two_d) t.fail("profile", "a 2-D case for a raster bed");
+    b.band = read_count(t, "band", 1, 1);
+    b.spacing = t.positive("spacing", 0.0);
+  } else if (b.profile != "file") {
     b.spacing = b.profile == "flat" ? t.positive("spacing", c.fluid.empty() ? 1.0 : c.fluid.front().spacing)
                                     : t.positive("spacing");
     const double margin = 2 * b.spacing;

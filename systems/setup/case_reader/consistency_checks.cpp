@@ -50,7 +50,7 @@ void check_consistency(const std::string& path, const case_config& c) {
       throw input_error(path + ": key 'fluid[" + std::to_string(b) + "].spacing': gives " + table_reader::fmt(n) +
                         " particles (more than " + table_reader::fmt(max_particles) + ")");
   }
-  if (c.bed && c.bed->profile != "file" && (c.bed->profile != "flat" || c.bed->particles)) {
+  if (c.bed && c.bed->profile != "file" && c.bed->profile != "raster" && (c.bed->profile != "flat" || c.bed->particles)) {
     const auto& b = *c.bed;
     const double n = (std::floor((b.x_max - b.x_min) / b.spacing) + 1) *
                      (two_d ? std::floor((b.y_max - b.y_min) / b.spacing) + 1 : 1.0);
