@@ -53,8 +53,8 @@ void case_metrics::observe(simulation& sim, double t, bool final) {
   const double m = sim.total_mass();
   if (!started_) {  // the first observation: t = 0, or the restart time of a restarted run
     started_ = true;
-    mass0_ = m;
-    values_["particles_initial"] = static_cast<double>(sim.fluid_count());
+    mass0_ = sim.initial_mass() > 0 ? sim.initial_mass() : m;  // the run's, also after a restart
+    values_["particles_initial"] = static_cast<double>(sim.initial_particles());
     auto& w = sim.world();
     values_["virtual_particles"] = w.has_set("virtual") ? static_cast<double>(w.set("virtual").size()) : 0.0;
     values_["bed_particles"] = w.has_set("bed") ? static_cast<double>(w.set("bed").size()) : 0.0;
@@ -77,10 +77,10 @@ void case_metrics::observe(simulation& sim, double t, bool final) {
   }
   // Balance error: mass now against initial + inflow − outflow (0, 0 without open boundaries).
   const auto [m_in, m_out] = sim.open_boundary_mass();
-  if (!started_balance_) {
+  if (!started_balance_) {  // the open-boundary tallies count from the run's start (restored on a restart)
     started_balance_ = true;
-    in0_ = m_in;
-    out0_ = m_out;
+    in0_ = sim.initial_mass() > 0 ? 0.0 : m_in;
+    out0_ = sim.initial_mass() > 0 ? 0.0 : m_out;
   }
   const double drift = mass0_ > 0 ? std::abs(m - (mass0_ + (m_in - in0_) - (m_out - out0_))) / mass0_ : 0.0;
   values_["mass_relative_drift"] = std::max(values_["mass_relative_drift"], drift);
@@ -88,7 +88,6 @@ void case_metrics::observe(simulation& sim, double t, bool final) {
     values_["inflow_mass"] = m_in - in0_;
     values_["outflow_mass"] = m_out - out0_;
   }
-  values_["particles_final"] = static_cast<double>(sim.fluid_count());
   const auto& type = case_.reference.type;
   const bool steady = type == "uniform_flow" || type == "steady_flow";
   if (type == "thacker" || steady || !case_.gauges.empty() || !case_.probes.empty()) {
@@ -105,26 +104,28 @@ void case_metrics::observe(simulation& sim, double t, bool final) {
   if (steady) steady_flow(sim, t, final);
   if (!case_.gauges.empty()) gauges(sim, t, final);
   if (!case_.probes.empty() && !out_dir_.empty()) probes(sim, t);
-  if (!case_.walls.empty()) {
-    const auto& c = sim.profiler().counters();
-    auto it = c.find("wall_crossings");
-    values_["wall_crossings"] = it == c.end() ? 0.0 : it->second.total;
-  }
+  record_counts(sim);
   if (case_.splitting.enabled || case_.merging.enabled) {
     counts_.emplace_back(t, sim.fluid_count());
-    const auto& c = sim.profiler().counters();
-    auto total = [&](const char* name) {
-      auto it = c.find(name);
-      return it == c.end() ? 0.0 : it->second.total;
-    };
-    if (case_.splitting.enabled) values_["splits_total"] = total("splits");
-    if (case_.merging.enabled) values_["merges_total"] = total("merges");
     if (final && !out_dir_.empty()) {
       std::ofstream csv(csv_path("particle_count.csv"));
       csv << "time,particles\n";
       for (const auto& [tt, n] : counts_) csv << tt << "," << n << "\n";
     }
   }
+}
+
+void case_metrics::record_counts(simulation& sim) {
+  values_["particles_final"] = static_cast<double>(sim.fluid_count());
+  if (!case_.walls.empty()) {
+    values_["wall_crossings"] = sim.counter_total("wall_crossings");
+    values_["wall_reflections"] = sim.counter_total("wall_reflections");
+  }
+  if (case_.splitting.enabled) values_["splits_total"] = sim.counter_total("splits");
+  if (case_.merging.enabled) values_["merges_total"] = sim.counter_total("merges");
+  const auto gone = sim.lost();
+  values_["lost_particles"] = static_cast<double>(gone.particles);
+  values_["lost_mass"] = gone.mass;
 }
 
 void case_metrics::probes(simulation& /*sim*/, double t) {
@@ -252,24 +253,28 @@ void case_metrics::compare_gauges() {
     double sum = 0, peak_e = 0, peak_c = 0;
     std::size_t n = 0;
     double arrive_e = -1, arrive_c = -1;
+    // Arrival: the first time the depth rises arrival_depth above its initial value (a gauge that starts dry
+    // or below arrival_depth: the first time it exceeds arrival_depth), measured and computed alike.
+    const double dz = case_.reference.arrival_depth;
+    auto threshold = [dz](double initial) { return initial > dz ? initial + dz : dz; };
+    const double e_on = data.empty() ? dz : threshold(data.front()[col]);
+    const double c_on = threshold(gauge_rows_.front()[1 + gauge_stride() * g]);
     for (const auto& r : data) {
       if (r[0] > t_end) break;
       const double e = r[col], c = computed(r[0]);
       sum += std::abs(c - e);
       peak_e = std::max(peak_e, e);
       ++n;
-      if (arrive_e < 0 && e > case_.reference.arrival_depth) arrive_e = r[0];
+      if (arrive_e < 0 && e > e_on) arrive_e = r[0];
     }
     for (const auto& r : gauge_rows_) {
       peak_c = std::max(peak_c, r[1 + gauge_stride() * g]);
-      if (arrive_c < 0 && r[1 + gauge_stride() * g] > case_.reference.arrival_depth) arrive_c = r[0];
+      if (arrive_c < 0 && r[1 + gauge_stride() * g] > c_on) arrive_c = r[0];
     }
     values_[name + "_nmae"] = n && peak_e > 0 ? sum / static_cast<double>(n) / peak_e : 0.0;
     values_[name + "_peak_error"] = peak_e > 0 ? (peak_c - peak_e) / peak_e : 0.0;
-    const bool dry_start = !data.empty() && data.front()[col] <= case_.reference.arrival_depth;
-    if (dry_start)
-      values_[name + "_arrival_error_s"] =
-          (arrive_c >= 0 && arrive_e >= 0) ? arrive_c - arrive_e : std::numeric_limits<double>::quiet_NaN();
+    values_[name + "_arrival_error_s"] =
+        (arrive_c >= 0 && arrive_e >= 0) ? arrive_c - arrive_e : std::numeric_limits<double>::quiet_NaN();
   }
 }
 

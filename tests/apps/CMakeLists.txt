@@ -55,6 +55,10 @@ add_test(NAME app_custom_pipeline COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:c
 add_test(NAME cli_gauges_across_restart COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:swsph>
          -DCASE=${SWSPH_CASES}/box_obstacle/case.toml -DOUT=${CMAKE_CURRENT_BINARY_DIR}/out_gauge_restart
          -P ${CMAKE_CURRENT_SOURCE_DIR}/check_gauge_restart.cmake)
+# Water lost (particles run off the bed): exit status 4, "mass_conserved": false, lost_mass logged.
+add_test(NAME cli_lost_water_fails COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:swsph>
+         -DCASE=${CMAKE_CURRENT_SOURCE_DIR}/lost_water.toml -DOUT=${CMAKE_CURRENT_BINARY_DIR}/out_lost_water
+         -P ${CMAKE_CURRENT_SOURCE_DIR}/check_lost_water.cmake)
 # Batch-run outputs (tests/apps/check_batch_outputs.py, standard-library Python): heartbeat lines and
 # progress.json read while a non-terminal run writes them, then interrupted; frame numbers and times across
 # every file kind, and a run extended with --restart --end identical to one made in one go.
