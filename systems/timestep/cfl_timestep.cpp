@@ -52,14 +52,16 @@ void cfl_timestep::run(engine::step_context& ctx) {
     struct best {
       real t;
       std::size_t i;
+      int bound;  // what gave t: 0 the flow term with h, 1 with the bed length c_h√V_b, 2 τ_wall
     };
     const real inf = std::numeric_limits<real>::infinity();
     const best b = engine::parallel_reduce(
-        ctx.par(), u.size(), best{inf, 0},
+        ctx.par(), u.size(), best{inf, 0, 0},
         [&](std::size_t i) {
           const real speed = std::sqrt(u[i] * u[i] + v[i] * v[i]);
           const real len = st.bed_dt_length > 0 ? std::min(h[i], st.bed_dt_length) : h[i];
-          real t = len / (speed + std::sqrt(g * std::max(d[i], real(0))));
+          const real t_flow = len / (speed + std::sqrt(g * std::max(d[i], real(0))));
+          real t = t_flow;
           if (fv) {
             const image_source src{x[i], y[i], u[i], v[i], h[i], h0[i], 0};
             for_each_image(vv, *fv, i, src, 0, [&](const mirror_image& im) {
@@ -71,7 +73,7 @@ void cfl_timestep::run(engine::step_context& ctx) {
             });
           }
           if (!std::isfinite(t) && !std::isinf(t)) t = std::numeric_limits<real>::quiet_NaN();
-          return best{t, i};
+          return best{t, i, t < t_flow ? 2 : len < h[i] ? 1 : 0};
         },
         [](best a, best c) {
           if (std::isnan(a.t)) return a;
@@ -84,6 +86,10 @@ void cfl_timestep::run(engine::step_context& ctx) {
                                 " has depth " + std::to_string(d[b.i]) + ", velocity (" + std::to_string(u[b.i]) +
                                 ", " + std::to_string(v[b.i]) + ")");
     dt = std::min<double>(dt, st.cfl * static_cast<double>(b.t));
+    // Which bound set the step: counted over the run (swsph run prints the counters).
+    static constexpr const char* bound_names[] = {"timestep_flow_limited", "timestep_bed_limited",
+                                                  "timestep_wall_limited"};
+    if (dt == st.cfl * static_cast<double>(b.t)) ctx.report(bound_names[b.bound], 1);
     if (!(dt > 1e-12 * std::max(1.0, clock.time))) {
       char msg[320];
       std::snprintf(msg, sizeof msg,

@@ -9,7 +9,11 @@
 ///
 /// Reads:  fluid/velocity_x, velocity_y, depth, smoothing_length, position_x, position_y,
 ///         reference_smoothing_length; virtual/* (with walls); neighbours/fluid_virtual; solver/settings.
-/// Writes: clock (dt).
+/// Writes: clock (dt). Counters: timestep_flow_limited / timestep_bed_limited / timestep_wall_limited: steps
+///         whose Δt was set by the flow term with h_i, by the flow term with the bed length c_h√V_b,min (1-D:
+///         c_h V_b,min, the bed spacing), or by τ_wall; the other steps were set by Δt_max or a stop. A bed
+///         finer than the fluid makes the bed length bind: in 1-D with Δ = 0.05 m and a 0.005 m bed the step is
+///         ~10× below the flow's CFL step (issue 14).
 /// Phase:  timestep.   Timing group: A(t).
 /// Choices (scheme.md §13, §21.6-7): τ_wall is the time to cover half the distance to an image (the code's
 /// 0.5 r/(|u·x| + 10⁻¹⁰) has units s/m); a step is never of zero length (the code takes a zero step before

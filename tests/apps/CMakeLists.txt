@@ -71,3 +71,10 @@ foreach(mode progress frames)
            ${mode} $<TARGET_FILE:swsph> ${SWSPH_CASES} ${CMAKE_CURRENT_BINARY_DIR}/out_batch_${mode})
   set_tests_properties(cli_batch_${mode} PROPERTIES TIMEOUT 600)
 endforeach()
+# Counts over the whole run survive a restart (carried in the checkpoint): dbdb to 0.3 s straight, and
+# checkpointed at 0.15 s then restarted, give the same particles_initial, splits_total and wall counts.
+add_test(NAME cli_counts_across_restart COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:swsph>
+         -DCASE=${SWSPH_CASES}/dbdb/case.toml -DOUT=${CMAKE_CURRENT_BINARY_DIR}/out_counts_restart -DCHECKPOINT=0.15
+         "-DARGS=--set;time.end=0.3;--set;output.vtu=false"
+         -P ${CMAKE_CURRENT_SOURCE_DIR}/check_counts_across_restart.cmake)
+set_tests_properties(cli_counts_across_restart PROPERTIES PROCESSORS 2)
