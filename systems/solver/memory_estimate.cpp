@@ -59,7 +59,8 @@ memory_estimate estimate_memory(const case_config& c) {
     e.parts.push_back({"neighbour lists of [[fluid]] " + std::to_string(b), key, n * (ff + fb),
                        2.0 * n * ((ff + fb) * sizeof(std::uint32_t) + 2 * sizeof(std::uint32_t))});
   }
-  if (c.bed && c.bed->profile != "file" && (c.bed->profile != "flat" || c.bed->particles)) {
+  // A file or raster bed is left out: its size is not known from the case alone (the estimate is a lower bound).
+  if (c.bed && c.bed->profile != "file" && c.bed->profile != "raster" && (c.bed->profile != "flat" || c.bed->particles)) {
     const auto& b = *c.bed;
     const double n = points(b.x_max - b.x_min, b.spacing) * (two_d ? points(b.y_max - b.y_min, b.spacing) : 1.0);
     e.parts.push_back({"bed particles", "bed.spacing", n, n * (row_bytes(add_bed_columns) + 3.0 * sizeof(std::uint32_t))});

@@ -8,7 +8,8 @@
 ///    the offsets, twice (they are built per block, then joined);
 ///  - the sort baseline and search bins (two reals and three 4-byte entries per fluid particle);
 ///  - output rasters: four grids of doubles ([output] raster_cell over the domain).
-/// Fluid regions are counted on their bounding box (a circle or polygon holds fewer). Splitting adds particles
+/// Fluid regions are counted on their bounding box (a circle or polygon holds fewer). A bed read from a file or
+/// a raster is not counted (its size is known only once it is read). Splitting adds particles
 /// while running and plug-ins add columns; neither is counted. check_memory refuses a case whose estimate exceeds a limit (the physical memory, or
 /// `swsph run --max-memory`) with an input error naming the key that sizes the largest part.
 

@@ -407,6 +407,8 @@ void simulation::initialise() {
   check_interrupt("pipelines");
   init_scheduler_->prepare(init_);
   init_scheduler_->run_step(world_);
+  initial_particles_ = fluid.size();
+  initial_mass_ = total_mass();
   check_interrupt("initial depth");
   if (case_.splitting.enabled || case_.merging.enabled) {
     // Split and merge triggers: ratio × the largest particle area after the initial density solve (§4).
