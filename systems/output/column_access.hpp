@@ -22,8 +22,8 @@ enum class column_kind { f64, f32, i32, u32, i64, u64, u8, mat2, unsupported };
 
 /// Values computed for output only, one per row of the store they go with.
 struct derived_column {
-  std::string name;             ///< how files and [output] columns name it
-  std::span<const real> values; ///< one per particle
+  std::string name;              ///< how files and [output] columns name it
+  std::span<const real> values;  ///< one per particle
 };
 
 /// Read-only typed view of a column; throws engine::lookup_error if absent or of another type. The store
@@ -42,15 +42,32 @@ column_kind column_kind_of(const engine::particle_store& store, const std::strin
 template <class F>
 bool visit_column(const engine::particle_store& store, const std::string& name, F&& f) {
   switch (column_kind_of(store, name)) {
-    case column_kind::f64: f(column_view<double>(store, name)); return true;
-    case column_kind::f32: f(column_view<float>(store, name)); return true;
-    case column_kind::i32: f(column_view<std::int32_t>(store, name)); return true;
-    case column_kind::i64: f(column_view<std::int64_t>(store, name)); return true;
-    case column_kind::u32: f(column_view<std::uint32_t>(store, name)); return true;
-    case column_kind::u64: f(column_view<std::uint64_t>(store, name)); return true;
-    case column_kind::u8: f(column_view<std::uint8_t>(store, name)); return true;
-    case column_kind::mat2: f(column_view<components::matrix2>(store, name)); return true;
-    case column_kind::unsupported: return false;
+    case column_kind::f64:
+      f(column_view<double>(store, name));
+      return true;
+    case column_kind::f32:
+      f(column_view<float>(store, name));
+      return true;
+    case column_kind::i32:
+      f(column_view<std::int32_t>(store, name));
+      return true;
+    case column_kind::i64:
+      f(column_view<std::int64_t>(store, name));
+      return true;
+    case column_kind::u32:
+      f(column_view<std::uint32_t>(store, name));
+      return true;
+    case column_kind::u64:
+      f(column_view<std::uint64_t>(store, name));
+      return true;
+    case column_kind::u8:
+      f(column_view<std::uint8_t>(store, name));
+      return true;
+    case column_kind::mat2:
+      f(column_view<components::matrix2>(store, name));
+      return true;
+    case column_kind::unsupported:
+      return false;
   }
   return false;
 }

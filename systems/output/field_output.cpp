@@ -21,7 +21,9 @@ const std::vector<std::string>& field_output::derived_column_names() {
 }
 
 field_output::field_output(const case_config& c, std::string out_dir, simulation& sim, bool particles_csv)
-    : case_(c), dir_(std::move(out_dir)), particles_csv_(particles_csv),
+    : case_(c),
+      dir_(std::move(out_dir)),
+      particles_csv_(particles_csv),
       frames_(c, dir_, sim.world().clock().time) {
   auto& f = sim.world().set("fluid");
   const auto& derived = derived_column_names();
@@ -39,10 +41,16 @@ field_output::field_output(const case_config& c, std::string out_dir, simulation
       for (const auto& file : fr.files)
         if (file.rfind("fluid_", 0) == 0 && file.ends_with(".vtu")) pvd_->add(fr.time, file);
   }
-  if (case_.output.raster_cell > 0 && case_.dimension == 2)
+  if (case_.output.raster_cell > 0 && case_.dimension == 2) {
     raster_ = std::make_unique<raster_accumulator>(
         raster_for_domain(case_.x_min, case_.x_max, case_.y_min, case_.y_max, case_.output.raster_cell),
         sim.settings().kernel, sim.settings().support);
+    // A restart into the same directory: the maxima go on from those of the frames before.
+    const auto& maxima = frames_.running_maxima();
+    if (std::find(maxima.begin(), maxima.end(), "max_depth.asc") != maxima.end() &&
+        std::find(maxima.begin(), maxima.end(), "max_speed.asc") != maxima.end())
+      raster_->resume_maxima(dir_ + "/max_depth.asc", dir_ + "/max_speed.asc");
+  }
   if (case_.output.walls && sim.world().has_set("virtual"))
     write_vtu(dir_ + "/virtual.vtu", sim.world().set("virtual"), {}, 0.0);
 }
@@ -56,11 +64,19 @@ bool field_output::due(double t, bool final) const {
 
 void field_output::write(simulation& sim, double t, bool final) {
   auto& f = sim.world().set("fluid");
-  if (raster_)
-    raster_->sample(sim.scheduler().par(), f.get<position_x>(), f.get<position_y>(), f.get<smoothing_length>(),
-                    f.get<mass>(), f.get<density>(), f.get<depth>(), f.get<velocity_x>(), f.get<velocity_y>());
+  if (raster_) {  // the maxima over every output, kept current so that a restart can take them over
+    raster_->sample(sim.scheduler().par(), f.get<position_x>(), f.get<position_y>(),
+                    f.get<smoothing_length>(), f.get<mass>(), f.get<density>(), f.get<depth>(),
+                    f.get<velocity_x>(), f.get<velocity_y>());
+    for (const char* name : {"max_depth.asc", "max_speed.asc"}) frames_.add_running_maximum(name);
+    raster_->write_asc(dir_ + "/max_depth.asc", raster_field::max_depth);
+    raster_->write_asc(dir_ + "/max_speed.asc", raster_field::max_speed);
+  }
   const bool fields = due(t, final);
-  if (!fields && !particles_csv_) return;
+  if (!fields && !particles_csv_) {
+    if (raster_) frames_.write();
+    return;
+  }
   {
     auto eta = f.column_data<real>("surface_elevation");
     auto b = f.get<bed_elevation>();
@@ -83,13 +99,11 @@ void field_output::write(simulation& sim, double t, bool final) {
     write_vtu(dir_ + "/" + name, f, case_.output.columns, t, derived);
     pvd_->add(t, name);
   }
-  if (particles_csv_) write_particles_csv(dir_ + "/" + file("particles", "csv"), f, case_.output.columns, derived);
+  if (particles_csv_)
+    write_particles_csv(dir_ + "/" + file("particles", "csv"), f, case_.output.columns, derived);
   if (fields && raster_) {
     raster_->write_asc(dir_ + "/" + file("depth", "asc"), raster_field::depth);
     raster_->write_asc(dir_ + "/" + file("speed", "asc"), raster_field::speed);
-    for (const char* name : {"max_depth.asc", "max_speed.asc"}) frames_.add_running_maximum(name);
-    raster_->write_asc(dir_ + "/max_depth.asc", raster_field::max_depth);
-    raster_->write_asc(dir_ + "/max_speed.asc", raster_field::max_speed);
   }
   frames_.write();
 }

@@ -3,7 +3,8 @@
 /// The run's field output, driven by the case's [output] table, one frame per output time numbered by
 /// output_frames (frame k = the k-th output time, 0 = t = 0): fluid_NNNN.vtu files listed in fluid.pvd
 /// (ParaView), virtual.vtu once (optional), in 2-D ESRI ASCII rasters (depth_NNNN.asc, speed_NNNN.asc at
-/// each VTU time, max_depth.asc / max_speed.asc over every output so far, rewritten at each VTU time), with
+/// each VTU time, max_depth.asc / max_speed.asc over every output so far, rewritten at every output and
+/// taken over by a restart into the same directory), with
 /// `particles_csv` particles_NNNN.csv at every output (the same columns as the VTU), and outputs.json listing
 /// the frames with their times and files. Every file is written atomically (tmp + rename), so a killed run
 /// leaves only complete files. A restart into the same directory keeps the earlier frames (outputs.json and

@@ -3,14 +3,13 @@
 
 #include "systems/output/output_frames.hpp"
 
-#include <nlohmann/json.hpp>
-
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
 
 #include "engine/error.hpp"
 #include "systems/output/atomic_file.hpp"
@@ -39,7 +38,8 @@ bool output_frames::is_output_time(double t) const {
 }
 
 std::size_t output_frames::frame_at(double t) const {
-  return static_cast<std::size_t>(std::lower_bound(times_.begin(), times_.end(), t - tolerance()) - times_.begin());
+  return static_cast<std::size_t>(std::lower_bound(times_.begin(), times_.end(), t - tolerance()) -
+                                  times_.begin());
 }
 
 std::string output_frames::file_name(std::string_view stem, std::size_t k, std::string_view ext) {
@@ -72,12 +72,14 @@ void output_frames::read_earlier(double t_start) {
                f.at("files").get<std::vector<std::string>>()};
       if (fr.time > t_start + tolerance() || !fr.output_time) continue;  // to be written again
       if (!is_output_time(fr.time) || fr.index != frame_at(fr.time))
-        throw engine::input_error("frame " + std::to_string(fr.index) + " at t = " + format_exact(fr.time) +
-                                  " s is not frame " + std::to_string(fr.index) +
-                                  " of this run's output times (were the output times up to the restart changed?)");
+        throw engine::input_error(
+            "frame " + std::to_string(fr.index) + " at t = " + format_exact(fr.time) + " s is not frame " +
+            std::to_string(fr.index) +
+            " of this run's output times (were the output times up to the restart changed?)");
       frames_.push_back(std::move(fr));
     }
-    for (const auto& m : j.value("running_maxima", nlohmann::json::array())) add_running_maximum(m.get<std::string>());
+    for (const auto& m : j.value("running_maxima", nlohmann::json::array()))
+      add_running_maximum(m.get<std::string>());
   } catch (const nlohmann::json::exception& e) {
     throw engine::input_error("'" + path_ + "' is not an outputs.json written by swsph: " + e.what());
   } catch (const engine::input_error& e) {

@@ -60,6 +60,8 @@ class output_frames {
   void write() const;
   /// The frames written so far.
   const std::vector<frame>& frames() const { return frames_; }
+  /// The files of running maxima (kept from outputs.json by a restart, then those recorded).
+  const std::vector<std::string>& running_maxima() const { return maxima_; }
   /// Path of outputs.json.
   const std::string& path() const { return path_; }
 

@@ -49,7 +49,8 @@ void write_particles_csv(const std::string& path, const engine::particle_store& 
   const std::size_t n = store.size();
   const std::string px(components::position_x::label), py(components::position_y::label);
   if (!store.has(px))
-    throw engine::input_error("particle CSV '" + path + "': set '" + store.name() + "' has no column '" + px + "'");
+    throw engine::input_error("particle CSV '" + path + "': set '" + store.name() + "' has no column '" + px +
+                              "'");
   std::vector<csv_column> table;
   table.push_back(scalar_column("x", column_view<real>(store, px)));
   if (store.has(py)) table.push_back(scalar_column("y", column_view<real>(store, py)));
@@ -65,19 +66,19 @@ void write_particles_csv(const std::string& path, const engine::particle_store& 
       continue;
     }
     if (!store.has(name))
-      throw engine::input_error("particle CSV '" + path + "': set '" + store.name() + "' has no column '" + name +
-                                "' (columns: " + join_names(writable_columns(store, derived)) + ")");
+      throw engine::input_error("particle CSV '" + path + "': set '" + store.name() + "' has no column '" +
+                                name + "' (columns: " + join_names(writable_columns(store, derived)) + ")");
     const bool known = visit_column(store, name, [&](auto v) {
       using T = std::remove_const_t<typename decltype(v)::element_type>;
       if constexpr (std::is_same_v<T, components::matrix2>) {
-        table.push_back({{name + "_xx", name + "_xy", name + "_yx", name + "_yy"},
-                         [v](std::string& line, std::size_t i) {
-                           for (int r = 0; r < 2; ++r)
-                             for (int c = 0; c < 2; ++c) {
-                               line += ',';
-                               put_number(line, v[i](r, c));
-                             }
-                         }});
+        table.push_back(
+            {{name + "_xx", name + "_xy", name + "_yx", name + "_yy"}, [v](std::string& line, std::size_t i) {
+               for (int r = 0; r < 2; ++r)
+                 for (int c = 0; c < 2; ++c) {
+                   line += ',';
+                   put_number(line, v[i](r, c));
+                 }
+             }});
       } else {
         table.push_back(scalar_column(name, v));
       }

@@ -20,6 +20,7 @@ namespace swsph::systems {
 /// engine::input_error naming the column for an unknown or unwritable column, or naming the file if it
 /// cannot be written.
 void write_particles_csv(const std::string& path, const engine::particle_store& store,
-                         const std::vector<std::string>& columns, std::span<const derived_column> derived = {});
+                         const std::vector<std::string>& columns,
+                         std::span<const derived_column> derived = {});
 
 }  // namespace swsph::systems

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <fstream>
 #include <limits>
 #include <ostream>
 #include <stdexcept>
@@ -120,6 +121,38 @@ std::span<const double> raster_accumulator::values(raster_field which) const {
       return max_speed_;
   }
   throw std::invalid_argument("raster_accumulator: invalid raster_field value");
+}
+
+void raster_accumulator::resume_maxima(const std::string& max_depth_path, const std::string& max_speed_path) {
+  const raster_grid& g = grid_;
+  auto read = [&](const std::string& path, std::vector<double>& out) {
+    std::ifstream in(path);
+    if (!in) throw engine::input_error("cannot read the raster '" + path + "' to take over its maxima");
+    const std::vector<std::pair<std::string, double>> want{
+        {"ncols", static_cast<double>(g.nx)}, {"nrows", static_cast<double>(g.ny)},
+        {"xllcorner", g.x0 - 0.5 * g.cell},   {"yllcorner", g.y0 - 0.5 * g.cell},
+        {"cellsize", g.cell},                 {"NODATA_value", nodata}};
+    for (const auto& [key, value] : want) {
+      std::string k;
+      double v = 0;
+      if (!(in >> k >> v) || k != key || v != value)
+        throw engine::input_error("raster '" + path + "': expected " + key + " " + format_exact(value) +
+                                  " (a raster of this run's grid)");
+    }
+    std::vector<double> vals(g.nx * g.ny);
+    for (std::size_t jr = g.ny; jr-- > 0;)  // the first data row is the northernmost
+      for (std::size_t ir = 0; ir < g.nx; ++ir) {
+        double v = 0;
+        if (!(in >> v)) throw engine::input_error("raster '" + path + "': fewer values than ncols x nrows");
+        vals[jr * g.nx + ir] = v == nodata ? dry : v;
+      }
+    out = std::move(vals);
+  };
+  std::vector<double> d, s;
+  read(max_depth_path, d);
+  read(max_speed_path, s);
+  max_depth_ = std::move(d);
+  max_speed_ = std::move(s);
 }
 
 void raster_accumulator::write_asc(const std::string& path, raster_field which) const {

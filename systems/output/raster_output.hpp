@@ -65,6 +65,11 @@ class raster_accumulator {
   /// atomically (tmp + rename); throws engine::input_error naming the file if it cannot be written.
   void write_asc(const std::string& path, raster_field which) const;
 
+  /// A restart: takes the maxima over the earlier samples from the max_depth and max_speed grids that an
+  /// accumulator on the same raster wrote (write_asc); NODATA reads as never wet. Throws engine::input_error
+  /// naming the file if it cannot be read or is of another raster.
+  void resume_maxima(const std::string& max_depth_path, const std::string& max_speed_path);
+
   /// The raster.
   const raster_grid& grid() const { return grid_; }
   /// Node values of grid `which`, row by row from the south (index j·nx + i); NaN = dry / never wet.

@@ -3,7 +3,6 @@
 
 #include "systems/output/run_progress.hpp"
 
-#include <nlohmann/json.hpp>
 #include <spdlog/spdlog.h>
 
 #include <chrono>
@@ -11,6 +10,7 @@
 #include <cstdio>
 #include <ctime>
 #include <limits>
+#include <nlohmann/json.hpp>
 
 #include "engine/error.hpp"
 #include "systems/output/atomic_file.hpp"
@@ -50,7 +50,8 @@ std::string_view run_state_for_exit(int status) {
 run_progress::run_progress(options o, std::uint64_t step0, std::size_t particles)
     : o_(std::move(o)), path_(o_.out_dir + "/progress.json"), step0_(step0), beat_step_(step0) {
   if (!(o_.every_s > 0) || !std::isfinite(o_.every_s))
-    throw engine::input_error("--progress-every must be a number of seconds > 0, got " + format_exact(o_.every_s));
+    throw engine::input_error("--progress-every must be a number of seconds > 0, got " +
+                              format_exact(o_.every_s));
   if (!o_.log) o_.log = [](const std::string& line) { spdlog::info("{}", line); };
   if (!o_.wall_clock) o_.wall_clock = steady_seconds;
   t0_ = last_beat_ = last_draw_ = o_.wall_clock();
@@ -98,7 +99,8 @@ void run_progress::heartbeat(const sample& s, double now) {
                   "progress: t = %.6g / %.6g s, step %llu, dt %.3g s, %zu particles, %.3g steps/s, "
                   "%.3g particle-steps/s, ETA %s",
                   s.time, o_.t_end, static_cast<unsigned long long>(s.step), s.dt, s.particles, steps_rate,
-                  particle_rate, std::isfinite(e) ? (std::to_string(std::llround(e)) + " s").c_str() : "unknown");
+                  particle_rate,
+                  std::isfinite(e) ? (std::to_string(std::llround(e)) + " s").c_str() : "unknown");
     o_.log(line);
   }
   try {
@@ -119,7 +121,8 @@ void run_progress::clear_line() {
   drawn_ = false;
 }
 
-void run_progress::finish(int exit_status, double time, double dt, std::uint64_t step, std::size_t particles) {
+void run_progress::finish(int exit_status, double time, double dt, std::uint64_t step,
+                          std::size_t particles) {
   end(exit_status, {time, dt, step, particles});
 }
 
@@ -136,8 +139,8 @@ void run_progress::end(std::optional<int> exit_status, const sample& s) {
   }
 }
 
-void run_progress::write_json(const sample& s, double now, std::string_view state, std::optional<int> exit_status,
-                              double steps_rate, double particle_rate) const {
+void run_progress::write_json(const sample& s, double now, std::string_view state,
+                              std::optional<int> exit_status, double steps_rate, double particle_rate) const {
   nlohmann::ordered_json j;
   j["case"] = o_.case_name;
   j["state"] = state;

@@ -33,13 +33,13 @@ class run_progress {
  public:
   /// What to report and where.
   struct options {
-    std::string out_dir;        ///< progress.json goes here
-    std::string case_name;      ///< reported as "case"
-    double t_start = 0;         ///< simulated time at the start (a restart's time)
-    double t_end = 0;           ///< simulated end time
-    double every_s = 30;        ///< heartbeat period [s of wall time], > 0
-    bool console = true;        ///< false (--quiet): nothing on the console, progress.json still written
-    bool terminal = false;      ///< the console is a terminal: an in-place line instead of heartbeat lines
+    std::string out_dir;    ///< progress.json goes here
+    std::string case_name;  ///< reported as "case"
+    double t_start = 0;     ///< simulated time at the start (a restart's time)
+    double t_end = 0;       ///< simulated end time
+    double every_s = 30;    ///< heartbeat period [s of wall time], > 0
+    bool console = true;    ///< false (--quiet): nothing on the console, progress.json still written
+    bool terminal = false;  ///< the console is a terminal: an in-place line instead of heartbeat lines
     /// Where heartbeat lines go (default spdlog::info).
     std::function<void(const std::string&)> log;
     /// Wall seconds since an arbitrary origin (default std::chrono::steady_clock), for tests.

@@ -126,7 +126,8 @@ std::vector<std::string> vtu_writable_columns(const engine::particle_store& stor
 }
 
 void write_vtu(const std::string& path, const engine::particle_store& store,
-               const std::vector<std::string>& columns, double time, std::span<const derived_column> derived) {
+               const std::vector<std::string>& columns, double time,
+               std::span<const derived_column> derived) {
   const std::size_t n = store.size();
   const std::string px = std::string(components::position_x::label);
   const std::string py = std::string(components::position_y::label);

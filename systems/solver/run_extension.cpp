@@ -48,7 +48,8 @@ case_config extended_case(const case_config& saved, const std::vector<std::strin
     if (std::find(keys.begin(), keys.end(), key) == keys.end()) {
       std::string allowed;
       for (const auto& k : keys) allowed += (allowed.empty() ? "" : ", ") + k;
-      throw engine::input_error("--set '" + ch + "' cannot change a restarted run (the checkpoint carries the " +
+      throw engine::input_error("--set '" + ch +
+                                "' cannot change a restarted run (the checkpoint carries the " +
                                 "case); a restart may change only " + allowed + " (--end T sets time.end)");
     }
   }
@@ -61,9 +62,10 @@ case_config extended_case(const case_config& saved, const std::vector<std::strin
   times.insert(times.end(), c.output_times.begin(), c.output_times.end());
   if (c.t_end > saved.t_end) times.push_back(saved.t_end);
   std::sort(times.begin(), times.end());
-  times.erase(std::unique(times.begin(), times.end(),
-                          [](double x, double y) { return std::abs(x - y) <= 1e-9 * std::max(1.0, std::abs(x)); }),
-              times.end());
+  times.erase(
+      std::unique(times.begin(), times.end(),
+                  [](double x, double y) { return std::abs(x - y) <= 1e-9 * std::max(1.0, std::abs(x)); }),
+      times.end());
   if (!same_times(times, c.output_times)) {
     overrides.push_back("time.output_times=" + list_text(times));
     c = load_case_text(saved.source, saved.path, overrides);
@@ -79,7 +81,8 @@ void check_extension(const case_config& saved, const case_config& extended, doub
   if (!same_times(before, now))
     throw engine::input_error("a restart at t = " + format_exact(t_restart) +
                               " s cannot change the output times up to then (their frames are written): the "
-                              "checkpoint's are " + list_text(before) + ", these would be " + list_text(now) +
+                              "checkpoint's are " +
+                              list_text(before) + ", these would be " + list_text(now) +
                               "; keep time.output_interval and add times with time.output_times");
 }
 

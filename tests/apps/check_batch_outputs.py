@@ -4,13 +4,15 @@
   check_batch_outputs.py progress SWSPH CASES OUT
       A run without a terminal and --progress-every 1 logs heartbeat lines about every second with the
       simulated time, dt, particles, steps/s, particle-steps/s and ETA; progress.json is valid JSON every
-      time it is read while the run rewrites it; after SIGINT it says interrupted with exit status 130.
+      time it is read while the run rewrites it; after SIGINT it says interrupted with exit status 130; a
+      run that fails (exit 3) ends failed with status 3.
   check_batch_outputs.py frames SWSPH CASES OUT
       The DBDB case (coarse) with rasters, gauges, a probe and --particles-csv: frame numbers and times agree
       across outputs.json, fluid.pvd, the VTU TimeValues, the particle CSVs (the same numbers as the VTU of
       their frame), the rasters and the series files; a run to 0.2 s extended with --restart --end 0.3 into
       the same directory continues the numbering and writes files identical, byte for byte, to a run made to
-      0.3 s in one go; a restart into another directory numbers its frames the same way.
+      0.3 s in one go (the maxima rasters included); a restart into another directory numbers its frames the
+      same way.
 Exits non-zero with a message saying what disagreed.
 """
 import json
@@ -102,8 +104,17 @@ def check_progress(exe, cases, out):
         fail(f"progress.json keys {list(j)}")
     if j["state"] != "interrupted" or j["exit_status"] != 130 or j["particles"] != 10201 or j["end_time"] != 1000:
         fail(f"progress.json after SIGINT: {j}")
+    # A run that fails (the time step collapses at once: exit 3) says so in progress.json.
+    failed = os.path.join(out, "failed")
+    with open(failed + ".log", "w") as f:
+        rc = subprocess.call([exe, "run", os.path.join(cases, "dam_break_1d_dry", "case.toml"), "--out", failed,
+                              "--set", "physics.gravity=1e200", "--quiet"], stdout=f, stderr=subprocess.STDOUT,
+                             stdin=subprocess.DEVNULL, timeout=300)
+    jf = json.load(open(os.path.join(failed, "progress.json")))
+    if rc != 3 or jf["state"] != "failed" or jf["exit_status"] != 3:
+        fail(f"a failing run exited with {rc}, progress.json {jf}")
     print(f"progress: {len(beats)} heartbeats {['%.2f' % g for g in gaps]} s apart, progress.json read {reads} "
-          f"times while written, ends {j['state']} ({j['exit_status']})")
+          f"times while written, ends {j['state']} ({j['exit_status']}); a failing run ends failed (3)")
 
 
 # ---- frames ------------------------------------------------------------------------------------------------
@@ -206,7 +217,8 @@ def check_frames(exe, cases, out):
     if a != b:
         fail(f"outputs.json frames differ: straight {a}, extended {b}")
     same_bytes(straight, extended, ["%s_0003.%s" % k for k in kinds] +
-               ["fluid.pvd", "gauges.csv", "mass_balance.csv", "probe_centre_line.csv"])
+               ["fluid.pvd", "gauges.csv", "mass_balance.csv", "probe_centre_line.csv", "max_depth.asc",
+                "max_speed.asc"])
     j = json.load(open(os.path.join(extended, "progress.json")))
     if j["state"] != "completed" or j["exit_status"] != 0 or j["frame"] != 3 or j["time"] != 0.3:
         fail(f"progress.json of the extension: {j}")

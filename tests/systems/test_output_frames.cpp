@@ -1,9 +1,9 @@
 // Proves the frame numbering (frame k = k-th output time, 0 = t = 0), file names, outputs.json, and that a
 // restart into the same directory keeps the earlier frames and refuses output times that renumber them.
 #include <doctest/doctest.h>
-#include <nlohmann/json.hpp>
 
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <string>
 
 #include "engine/error.hpp"
@@ -101,6 +101,20 @@ TEST_CASE("output_frames: a restart keeps the frames up to its time and continue
   CHECK(msg.find("frame 1 at t = 0.1 s is not frame 1 of this run's output times") != std::string::npos);
   // A file that is not an outputs.json is an input error too.
   { std::ofstream(dir / "outputs.json") << "{not json"; }
-  CHECK(swsph::test::message_of<engine::input_error>([&] { systems::output_frames bad(c, dir.path.string(), 0.25); })
-            .find("is not an outputs.json written by swsph") != std::string::npos);
+  CHECK(swsph::test::message_of<engine::input_error>([&] {
+          systems::output_frames bad(c, dir.path.string(), 0.25);
+        }).find("is not an outputs.json written by swsph") != std::string::npos);
+}
+
+TEST_CASE("keep_series_before: a restart keeps a series' header and the rows before its time") {
+  // Rows at 0, 0.1, 0.2, 0.3; a restart at 0.2 keeps 0 and 0.1; another header or no file is left alone.
+  scratch_dir dir("series");
+  const auto path = (dir / "mass_balance.csv").string();
+  { std::ofstream(path) << "time,m\n0,1\n0.1,1\n0.2,1\n0.3,1\n"; }
+  CHECK(systems::keep_series_before(path, "time,m", 0.2));
+  CHECK(slurp(path) == "time,m\n0,1\n0.1,1\n");
+  CHECK_FALSE(systems::keep_series_before(path, "time,other", 0.05));
+  CHECK(slurp(path) == "time,m\n0,1\n0.1,1\n");
+  CHECK_FALSE(systems::keep_series_before((dir / "none.csv").string(), "time,m", 0.2));
+  CHECK_FALSE(std::filesystem::exists(dir / "none.csv"));
 }

@@ -75,14 +75,15 @@ TEST_CASE("write_particles_csv: header and exact values of the named columns") {
   std::vector<real> area{real(0.5), real(1) / 3, real(2), real(1e-9), real(7)};
   const std::vector<systems::derived_column> derived{{"area", area}};
   const auto file = dir / "particles_0001.csv";
-  systems::write_particles_csv(file.string(), s, {"particle_id", "depth", "area", "pollutant", "region",
-                                                  "correction_matrix"}, derived);
+  systems::write_particles_csv(file.string(), s,
+                               {"particle_id", "depth", "area", "pollutant", "region", "correction_matrix"},
+                               derived);
   CHECK_FALSE(std::filesystem::exists(file.string() + ".tmp"));
   const auto rows = read_csv(file);
   REQUIRE(rows.size() == 1 + s.size());
   CHECK(rows[0] == std::vector<std::string>{"x", "y", "particle_id", "depth", "area", "pollutant", "region",
-                                            "correction_matrix_xx", "correction_matrix_xy", "correction_matrix_yx",
-                                            "correction_matrix_yy"});
+                                            "correction_matrix_xx", "correction_matrix_xy",
+                                            "correction_matrix_yx", "correction_matrix_yy"});
   auto& st = const_cast<engine::particle_store&>(s);
   const auto x = st.get<position_x>(), y = st.get<position_y>(), d = st.get<depth>();
   const auto p = st.column_data<float>("pollutant");
@@ -114,8 +115,8 @@ TEST_CASE("write_particles_csv: an empty list writes every column, then the deri
   const std::vector<systems::derived_column> derived{{"area", area}};
   systems::write_particles_csv((dir / "all.csv").string(), s, {}, derived);
   const auto header = read_csv(dir / "all.csv").at(0);
-  for (const auto& c : {"position_x", "position_y", "particle_id", "depth", "pollutant", "region",
-                        "correction_matrix_yy"})
+  for (const auto& c :
+       {"position_x", "position_y", "particle_id", "depth", "pollutant", "region", "correction_matrix_yy"})
     CHECK_MESSAGE(std::count(header.begin(), header.end(), c) == 1, c);
   CHECK(header.back() == "area");
 }
@@ -125,8 +126,9 @@ TEST_CASE("write_particles_csv: unknown columns and wrong derived lengths are re
   const scratch_dir dir("bad");
   const auto s = make_store();
   const auto file = (dir / "bad.csv").string();
-  const auto msg = swsph::test::message_of<engine::input_error>(
-      [&] { systems::write_particles_csv(file, s, {"depth", "no_such"}); });
+  const auto msg = swsph::test::message_of<engine::input_error>([&] {
+    systems::write_particles_csv(file, s, {"depth", "no_such"});
+  });
   CHECK(msg.find("no column 'no_such'") != std::string::npos);
   CHECK(msg.find("pollutant") != std::string::npos);
   std::vector<real> short_area(2, real(1));

@@ -279,3 +279,39 @@ TEST_CASE("raster_accumulator: no particles means all dry; mismatched spans are 
   CHECK_THROWS_AS(systems::raster_accumulator({0, 0, 1, 0, 3}, systems::kernel_kind::cubic_spline, 2),
                   engine::input_error);
 }
+
+TEST_CASE("raster_accumulator: a restart takes over the maxima written before") {
+  // Maxima of two samples written, read back by a fresh accumulator, and a third sample (shallower) leaves
+  // the files as a single accumulator that saw all three writes them; another raster's files are refused.
+  const scratch_dir dir;
+  const auto g = square_raster();
+  auto par = engine::make_parallel(engine::backend_kind::serial, 1);
+  patch p(0, 4, 2, 4, 1.2);
+  systems::raster_accumulator all(g, systems::kernel_kind::cubic_spline, 2),
+      first(g, systems::kernel_kind::cubic_spline, 2);
+  for (const double d : {1.5, 2.0}) {
+    p.set_flow(d, 0.3, 0.4);
+    p.sample_into(all, *par);
+    p.sample_into(first, *par);
+  }
+  const std::string md = (dir.path / "max_depth.asc").string(), ms = (dir.path / "max_speed.asc").string();
+  first.write_asc(md, raster_field::max_depth);
+  first.write_asc(ms, raster_field::max_speed);
+  systems::raster_accumulator resumed(g, systems::kernel_kind::cubic_spline, 2);
+  resumed.resume_maxima(md, ms);
+  p.set_flow(1.0, 0.6, 0.8);  // shallower but faster: the depth maxima stay, the speed maxima grow
+  p.sample_into(all, *par);
+  p.sample_into(resumed, *par);
+  for (const auto which : {raster_field::max_depth, raster_field::max_speed}) {
+    const auto a = (dir.path / "all.asc").string(), b = (dir.path / "resumed.asc").string();
+    all.write_asc(a, which);
+    resumed.write_asc(b, which);
+    CHECK(swsph::test::slurp(a) == swsph::test::slurp(b));
+  }
+  CHECK(std::isnan(resumed.at(raster_field::max_depth, 0, 0)));  // NODATA reads as never wet
+  systems::raster_accumulator other(systems::raster_for_domain(0, 4, 0, 4, 0.2),
+                                    systems::kernel_kind::cubic_spline, 2);
+  CHECK(test::message_of<engine::input_error>([&] {
+          other.resume_maxima(md, ms);
+        }).find("expected ncols 21") != std::string::npos);
+}

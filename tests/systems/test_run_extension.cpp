@@ -42,8 +42,8 @@ TEST_CASE("extended_case: a later end keeps the old end and the earlier output t
 
 TEST_CASE("extended_case: keys other than time and output times are refused") {
   // A changed physics key would not be a continuation of the saved run; the message names the allowed keys.
-  const auto msg = message_of<engine::input_error>(
-      [] { systems::extended_case(saved_case(), {"physics.gravity=9.7"}); });
+  const auto msg =
+      message_of<engine::input_error>([] { systems::extended_case(saved_case(), {"physics.gravity=9.7"}); });
   CHECK(msg.find("--set 'physics.gravity=9.7' cannot change a restarted run") != std::string::npos);
   CHECK(msg.find("time.end, time.output_interval, time.output_times, output.vtu_times") != std::string::npos);
 }
@@ -52,11 +52,14 @@ TEST_CASE("check_extension: the end must be later and the output times before th
   // An end before the checkpoint's time, or an output interval that moves frames already written, is refused.
   const auto saved = saved_case();
   const auto earlier = systems::extended_case(saved, {"time.end=20"});
-  CHECK(message_of<engine::input_error>([&] { systems::check_extension(saved, earlier, 25.0); })
-            .find("the checkpoint is at t = 25 s; the end of a continued run must be later") != std::string::npos);
+  CHECK(message_of<engine::input_error>([&] {
+          systems::check_extension(saved, earlier, 25.0);
+        }).find("the checkpoint is at t = 25 s; the end of a continued run must be later") !=
+        std::string::npos);
   const auto moved = systems::extended_case(saved, {"time.end=60", "time.output_interval=4"});
-  CHECK(message_of<engine::input_error>([&] { systems::check_extension(saved, moved, 25.0); })
-            .find("cannot change the output times up to then") != std::string::npos);
+  CHECK(message_of<engine::input_error>([&] {
+          systems::check_extension(saved, moved, 25.0);
+        }).find("cannot change the output times up to then") != std::string::npos);
   // The same interval change is fine from a checkpoint before the first output time (3 s): no frame moves.
   CHECK_NOTHROW(systems::check_extension(saved, moved, 3.0));
 }

@@ -1,11 +1,11 @@
 // Proves the progress report: heartbeat lines at the wall-time period with the run's figures, progress.json
 // with the same fields, the state and exit status at the end, and valid JSON whenever a reader looks.
 #include <doctest/doctest.h>
-#include <nlohmann/json.hpp>
 
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <thread>
 #include <vector>
@@ -27,8 +27,15 @@ struct fixture {
   std::vector<std::string> lines;
   explicit fixture(const std::string& name) : dir(name) {}
   systems::run_progress::options options(double every, bool console = true) {
-    return {dir.path.string(), "demo", 2.0, 12.0, every, console, false,
-            [this](const std::string& l) { lines.push_back(l); }, [this] { return wall; }};
+    return {dir.path.string(),
+            "demo",
+            2.0,
+            12.0,
+            every,
+            console,
+            false,
+            [this](const std::string& l) { lines.push_back(l); },
+            [this] { return wall; }};
   }
   nlohmann::json json() const { return nlohmann::json::parse(slurp(dir / "progress.json")); }
 };
@@ -131,8 +138,9 @@ TEST_CASE("run_progress: a period that is not a positive number is an input erro
   // --progress-every 0 or -1 names the option.
   fixture f("period");
   for (double bad : {0.0, -1.0, std::nan("")})
-    CHECK(swsph::test::message_of<engine::input_error>([&] { systems::run_progress p(f.options(bad), 0, 1); })
-              .find("--progress-every must be a number of seconds > 0") != std::string::npos);
+    CHECK(swsph::test::message_of<engine::input_error>([&] {
+            systems::run_progress p(f.options(bad), 0, 1);
+          }).find("--progress-every must be a number of seconds > 0") != std::string::npos);
 }
 
 TEST_CASE("run_progress: progress.json is complete JSON at every moment while it is rewritten") {
@@ -144,8 +152,8 @@ TEST_CASE("run_progress: progress.json is complete JSON at every moment while it
   std::thread reader;
   {
     double wall = 0;
-    systems::run_progress p({dir.path.string(), "demo", 0.0, 1.0, 1e-3, false, false, {}, [&] { return wall; }},
-                            0, 100);
+    systems::run_progress p(
+        {dir.path.string(), "demo", 0.0, 1.0, 1e-3, false, false, {}, [&] { return wall; }}, 0, 100);
     reader = std::thread([&] {
       while (!done) {
         try {
