@@ -197,10 +197,13 @@ int cmd_run(run_options ro, const common_options& o) {
   const auto t0 = std::chrono::steady_clock::now();
   std::uint64_t particle_steps = 0;
   int exit_code = 0;
-  // Progress: an in-place line on a terminal, heartbeat lines otherwise, progress.json always.
+  // Progress: an in-place line on a terminal, heartbeat lines when the log (stdout) or stderr goes elsewhere,
+  // progress.json always.
   systems::run_progress progress({out_dir, cfg.name, t_start, cfg.t_end, ro.progress_every, !ro.quiet,
-                                  isatty(fileno(stderr)) != 0, {}, {}},
+                                  isatty(fileno(stderr)) != 0 && isatty(fileno(stdout)) != 0, {}, {}},
                                  sim.world().clock().step, sim.fluid_count());
+  if (!fields.frames().frames().empty())  // a restart into the same directory: the last frame kept
+    progress.frame_written(fields.frames().frames().back().index, fields.frames().frames().back().time);
   sim.set_step_callback([&] {
     const auto& c = sim.world().clock();
     progress.after_step(c.time, c.dt, c.step, sim.fluid_count());
