@@ -3,6 +3,9 @@
 
 #include "systems/output/column_access.hpp"
 
+#include <set>
+#include <stdexcept>
+
 namespace swsph::systems {
 
 namespace {
@@ -46,6 +49,30 @@ const derived_column* find_derived(std::span<const derived_column> derived, cons
   for (const auto& d : derived)
     if (d.name == name) return &d;
   return nullptr;
+}
+
+std::vector<output_column> resolve_output_columns(const engine::particle_store& store,
+                                                  const std::vector<std::string>& columns,
+                                                  std::span<const derived_column> derived, const std::string& writer,
+                                                  const std::string& path, const std::vector<std::string>& offered) {
+  std::vector<output_column> out;
+  std::set<std::string> seen;
+  for (const auto& name : columns.empty() ? writable_columns(store, derived) : columns) {
+    if (!seen.insert(name).second) continue;
+    if (const auto* d = find_derived(derived, name)) {
+      if (d->values.size() != store.size())
+        throw std::invalid_argument(writer + ": derived column '" + name + "' has " +
+                                    std::to_string(d->values.size()) + " values for " +
+                                    std::to_string(store.size()) + " particles");
+      out.push_back({name, d});
+      continue;
+    }
+    if (!store.has(name))
+      throw engine::input_error(writer + " '" + path + "': set '" + store.name() + "' has no column '" + name +
+                                "' (columns: " + join_names(offered) + ")");
+    out.push_back({name, nullptr});
+  }
+  return out;
 }
 
 std::string join_names(const std::vector<std::string>& names) {

@@ -80,6 +80,21 @@ std::vector<std::string> writable_columns(const engine::particle_store& store,
 /// The derived column called `name`, or nullptr.
 const derived_column* find_derived(std::span<const derived_column> derived, const std::string& name);
 
+/// One column a particle writer writes: a derived column, or (derived == nullptr) a column of the store.
+struct output_column {
+  std::string name;                      ///< the column's name
+  const derived_column* derived = nullptr;  ///< its values, if derived
+};
+
+/// The columns a particle writer writes, in order and each once: `columns`, or every writable column if it is
+/// empty. Throws std::invalid_argument for a derived column without one value per row of `store`, and
+/// engine::input_error for a name that is neither derived nor in the store, listing `offered`; `writer` names
+/// the writer and `path` its file in the messages.
+std::vector<output_column> resolve_output_columns(const engine::particle_store& store,
+                                                  const std::vector<std::string>& columns,
+                                                  std::span<const derived_column> derived, const std::string& writer,
+                                                  const std::string& path, const std::vector<std::string>& offered);
+
 /// "a, b, c", for error messages.
 std::string join_names(const std::vector<std::string>& names);
 

@@ -54,20 +54,12 @@ void write_particles_csv(const std::string& path, const engine::particle_store& 
   std::vector<csv_column> table;
   table.push_back(scalar_column("x", column_view<real>(store, px)));
   if (store.has(py)) table.push_back(scalar_column("y", column_view<real>(store, py)));
-  std::set<std::string> seen;
-  for (const auto& name : columns.empty() ? writable_columns(store, derived) : columns) {
-    if (!seen.insert(name).second) continue;
-    if (const auto* d = find_derived(derived, name)) {
-      if (d->values.size() != n)
-        throw std::invalid_argument("particle CSV: derived column '" + name + "' has " +
-                                    std::to_string(d->values.size()) + " values for " + std::to_string(n) +
-                                    " particles");
+  for (const auto& [name, d] : resolve_output_columns(store, columns, derived, "particle CSV", path,
+                                                     writable_columns(store, derived))) {
+    if (d) {
       table.push_back(scalar_column(name, d->values));
       continue;
     }
-    if (!store.has(name))
-      throw engine::input_error("particle CSV '" + path + "': set '" + store.name() + "' has no column '" +
-                                name + "' (columns: " + join_names(writable_columns(store, derived)) + ")");
     const bool known = visit_column(store, name, [&](auto v) {
       using T = std::remove_const_t<typename decltype(v)::element_type>;
       if constexpr (std::is_same_v<T, components::matrix2>) {

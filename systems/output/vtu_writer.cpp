@@ -137,21 +137,12 @@ void write_vtu(const std::string& path, const engine::particle_store& store,
 
   // PointData: the requested columns (each once), or every writable column.
   std::vector<array_plan> point_data;
-  std::set<std::string> seen;
-  const std::vector<std::string> names = columns.empty() ? writable_columns(store, derived) : columns;
-  for (const auto& name : names) {
-    if (!seen.insert(name).second) continue;
-    if (const auto* d = find_derived(derived, name)) {
-      if (d->values.size() != n)
-        throw std::invalid_argument("write_vtu: derived column '" + name + "' has " +
-                                    std::to_string(d->values.size()) + " values for " + std::to_string(n) +
-                                    " particles");
+  for (const auto& [name, d] :
+       resolve_output_columns(store, columns, derived, "write_vtu", path, store.column_names())) {
+    if (d) {
       point_data.push_back(scalar_plan(name, d->values));
       continue;
     }
-    if (!store.has(name))
-      throw engine::input_error("write_vtu '" + path + "': set '" + store.name() + "' has no column '" +
-                                name + "' (columns: " + join_names(store.column_names()) + ")");
     array_plan a;
     if (!column_plan(store, name, a))
       throw engine::input_error("write_vtu '" + path + "': column '" + name + "' of set '" + store.name() +
