@@ -36,6 +36,7 @@ add_library(swsph_systems STATIC
   setup/case_reader/plugin_tables.cpp
   setup/case_reader/run_tables.cpp
   setup/case_reader/table_reader.cpp
+  setup/case_reader/terrain.cpp
   setup/case_reader/zone_tables.cpp
   setup/geometry/clipping.cpp
   setup/geometry/lattice.cpp
@@ -43,6 +44,7 @@ add_library(swsph_systems STATIC
   setup/initial_particles.cpp
   solver/run_extension.cpp
   solver/simulation.cpp
+  solver/initial_depth_fit.cpp
   solver/checkpoint.cpp
   solver/memory_estimate.cpp
   solver/solver_settings.cpp
@@ -54,6 +56,6 @@ target_link_libraries(swsph_systems PUBLIC swsph_engine Eigen3::Eigen tomlpluspl
   nlohmann_json::nlohmann_json)
 target_link_libraries(swsph_systems PRIVATE Boost::headers swsph_setup_gdal)
 # The only code that includes GDAL: raster reading of the set-up (its headers are GDAL-free).
-add_library(swsph_setup_gdal STATIC setup/raster/raster_grid.cpp)
+add_library(swsph_setup_gdal STATIC setup/raster/raster_grid.cpp setup/raster/valid_area.cpp)
 target_link_libraries(swsph_setup_gdal PUBLIC swsph_options PRIVATE GDAL::GDAL)
 add_subdirectory(plugins)

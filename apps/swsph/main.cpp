@@ -245,6 +245,7 @@ int cmd_run(run_options ro, const common_options& o) {
   sim.set_step_callback([&] {
     const auto& c = sim.world().clock();
     progress.after_step(c.time, c.dt, c.step, sim.fluid_count());
+    metrics.after_step(sim);
   });
   auto end_progress = [&](int status) {
     const auto& c = sim.world().clock();
@@ -319,6 +320,9 @@ int cmd_run(run_options ro, const common_options& o) {
     if (exit_code == 0) exit_code = exit_lost_water;
   }
   metrics.record_counts(sim);  // the final state, also when the run stopped between outputs
+  metrics.set("wall_seconds", wall);
+  metrics.set("steps", static_cast<double>(sim.world().clock().step));
+  metrics.set("mass_balance_error", worst_balance);
   metrics.write_json();
   {
     std::ofstream js(out_dir + "/run_summary.json");

@@ -5,7 +5,9 @@
 #include "systems/setup/case_file.hpp"
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -79,6 +81,7 @@ case_config load_case_text(const std::string& source, const std::string& path,
   read_fluid_tables(path, *fluid, c);
   if (auto* arr = table_array("wall")) read_wall_tables(path, *arr, c);
   if (auto* tab = section("bed", false)) read_bed_table(path, *tab, c);
+  resolve_terrain(path, c);
   if (auto* tab = section("reference", false)) read_reference_table(path, *tab, c);
   if (auto* tab = section("output", false)) read_output_table(path, *tab, c);
   if (auto* tab = section("splitting", false)) read_splitting_table(path, *tab, c);
@@ -91,6 +94,58 @@ case_config load_case_text(const std::string& source, const std::string& path,
   check_duplicates(path, c);
   top.finish();
   return c;
+}
+
+gauge_peaks_file read_gauge_peaks(const std::string& file) {
+  gauge_peaks_file out;
+  std::ifstream f(file);
+  std::string line;
+  if (!f || !std::getline(f, line)) {
+    out.error = "cannot read '" + file + "'";
+    return out;
+  }
+  auto split = [](const std::string& l) {
+    std::vector<std::string> cells;
+    std::stringstream ss(l);
+    std::string cell;
+    while (std::getline(ss, cell, ',')) cells.push_back(cell);
+    return cells;
+  };
+  const auto cols = split(line);
+  auto find = [&](std::initializer_list<const char*> names) -> long {
+    for (const char* n : names)
+      for (std::size_t k = 0; k < cols.size(); ++k)
+        if (cols[k] == n) return static_cast<long>(k);
+    return -1;
+  };
+  const long cn = find({"gauge", "name"}), cs = find({"max_surface_m"}), ca = find({"arrival_s"});
+  if (cn < 0 || cs < 0 || ca < 0) {
+    out.error = "'" + file + "' needs the columns gauge (or name), max_surface_m and arrival_s in its header";
+    return out;
+  }
+  std::size_t lineno = 1;
+  while (std::getline(f, line)) {
+    ++lineno;
+    if (line.empty() || line[0] == '#') continue;
+    const auto cells = split(line);
+    gauge_peak p;
+    char* e1 = nullptr;
+    char* e2 = nullptr;
+    if (cells.size() == cols.size()) {
+      p.name = cells[static_cast<std::size_t>(cn)];
+      p.max_surface = std::strtod(cells[static_cast<std::size_t>(cs)].c_str(), &e1);
+      p.arrival = std::strtod(cells[static_cast<std::size_t>(ca)].c_str(), &e2);
+    }
+    if (cells.size() != cols.size() || e1 == cells[static_cast<std::size_t>(cs)].c_str() ||
+        e2 == cells[static_cast<std::size_t>(ca)].c_str() || !std::isfinite(p.max_surface) || !(p.arrival >= 0)) {
+      out.error = file + ":" + std::to_string(lineno) + ": expected a gauge name, a maximum surface (m) and an arrival time (s >= 0)";
+      return out;
+    }
+    for (auto& ch : p.name) ch = static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
+    out.rows.push_back(p);
+  }
+  if (out.rows.empty()) out.error = "'" + file + "' lists no gauge";
+  return out;
 }
 
 std::vector<double> output_stops(const case_config& c) {

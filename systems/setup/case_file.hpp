@@ -90,19 +90,21 @@
 /// or taken as a string when it is not valid TOML).
 
 #include <map>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
 
 #include "engine/system_registry.hpp"
 #include "systems/setup/geometry/polygon.hpp"
+#include "systems/setup/raster/raster_grid.hpp"
 
 namespace swsph::systems {
 
 /// A fluid region: a rectangle (by default on the fitted generator lattice of scheme.md §4), a polygon or a
 /// circle (on the lattice rule of systems/setup/geometry/lattice.hpp), clipped against the domain and the walls.
 struct fluid_block {
-  std::string shape = "rectangle";                    ///< rectangle | polygon | circle
+  std::string shape = "rectangle";                    ///< rectangle | polygon | circle | surface_file
   double x_min = 0, x_max = 0, y_min = 0, y_max = 0;  ///< rectangle extent; polygon and circle: bounding box [m]
   std::vector<geometry::point> polygon;               ///< polygon: vertices (either winding)
   geometry::circle circle;                            ///< circle: centre and radius
@@ -111,6 +113,12 @@ struct fluid_block {
   std::optional<double> depth;                        ///< depth [m], or
   std::vector<double> surface;                        ///< η: one value, [left, right] (1-D) or [sw, se, nw, ne]
   double u = 0, v = 0;                                ///< initial velocity [m/s]
+  /// Fit the particle masses so that the SPH depth reproduces the given depth/surface (water at rest on real
+  /// terrain); absent in the file: true for a region given by its surface (surface, surface_file) over a raster or
+  /// file bed, false otherwise (resolved by the reader).
+  std::optional<bool> fit_depth;
+  std::string surface_file;  ///< surface_file region: the raster of the surface elevation (water where η > b)
+  std::shared_ptr<const raster::raster_grid> surface_grid;  ///< surface_file: the raster as read
 };
 
 /// A straight wall of virtual boundary particles.
@@ -121,7 +129,11 @@ struct wall_segment {
   bool extend_start = false, extend_end = false;  ///< corner markers
   std::size_t table = 0;                  ///< index of the [[wall]] table it comes from (messages)
   std::size_t part = 0;                   ///< segment of that table's polyline (0 for a straight wall)
+  std::size_t ring = 0;                   ///< closure walls (table == closure_wall): the ring of the valid area
 };
+
+/// wall_segment::table of the walls that close a raster domain along its valid-data area ([bed] closure).
+inline constexpr std::size_t closure_wall = static_cast<std::size_t>(-1);
 
 /// A closed wall polygon and the side its fluid is on (the fluid regions are clipped against it).
 struct wall_outline {
@@ -143,6 +155,13 @@ struct bed_config {
   double width = 0, height = 0, radius = 0;  ///< hump width/height; paraboloid radius a and height z0
   std::string file;                        ///< file / raster profile: path resolved against the case folder
   int band = 1;                            ///< raster profile: the band (1-based)
+  std::shared_ptr<const raster::raster_grid> grid;  ///< raster profile: the raster as read (shared by copies)
+  std::string closure = "walls";           ///< raster: walls along the valid-data area | none
+  double closure_spacing = 0;              ///< raster: particle spacing of the closure walls [m]
+  double closure_inset = 0;                ///< raster: the closure runs this far inside the valid area [m]
+  bool manning_given = false;              ///< `manning` was written (a file bed's column is then replaced)
+  std::string manning_file;                ///< raster: a raster of Manning's n (nodata cells take `manning`)
+  std::shared_ptr<const raster::raster_grid> manning_grid;  ///< that raster as read
   bool particles = false;                  ///< flat: generate bed particles anyway (as the seed does)
   /// blocks: rectangles raised by `height` above the base elevation (overtoppable obstacles).
   struct block {
@@ -153,8 +172,9 @@ struct bed_config {
 
 /// The analytical or measured reference a case is compared with.
 struct reference_config {
-  std::string type = "none";               ///< none | ritter | stoker | lake_at_rest | thacker | gauges
-  std::string file;                        ///< gauges: measured series (CSV time_s, <gauge>_m ...)
+  std::string type = "none";               ///< none | ritter | stoker | lake_at_rest | thacker | gauges | gauge_peaks
+  std::string file;                        ///< gauges: measured series (CSV time_s, <gauge>_m ...); gauge_peaks:
+                                           ///< per gauge the measured maximum surface and arrival time
   double arrival_depth = 0.005;            ///< gauges: depth that marks the wave's arrival [m]
   double dam = 0, depth_left = 0, depth_right = 0, min_depth = 0;  ///< dam breaks
   double surface = 0;                      ///< lake at rest
@@ -207,6 +227,7 @@ struct gauge_config {
   std::string name;  ///< snake_case name (column prefix, metric prefix)
   double x = 0, y = 0;  ///< position [m]
   std::string measured;  ///< column of the measured series compared with it (default <name>_m)
+  std::string key;       ///< where it was given, for messages: "gauge[2]" or "gauge[0].file (points.csv:4, ...)"
 };
 
 /// Field output (ParaView files and rasters).
@@ -219,6 +240,7 @@ struct output_config {
   bool walls = false;               ///< also write virtual.vtu (once)
   double raster_cell = 0;           ///< 2-D: ESRI ASCII rasters with this cell (0: none)
   std::vector<std::string> gauge_columns;  ///< extra fluid columns sampled at every gauge
+  double gauge_interval = 0;        ///< gauges are sampled at least this far apart in time [s] (0: every step)
 };
 
 /// A probe line: depth, surface and velocity at evenly spaced points between two ends, at every output.
@@ -281,6 +303,20 @@ case_config load_case(const std::string& path, const std::vector<std::string>& o
 /// Same from the case text itself (checkpoints carry it); `path` names it in errors and resolves data files.
 case_config load_case_text(const std::string& text, const std::string& path,
                            const std::vector<std::string>& overrides = {});
+
+/// One gauge of a gauge_peaks reference: the measured maximum surface elevation and arrival time.
+struct gauge_peak {
+  std::string name;          ///< lower-cased ("S6" → "s6"), as [[gauge]] file names gauges
+  double max_surface = 0;    ///< measured maximum water-surface elevation [m]
+  double arrival = 0;        ///< measured arrival time of the front [s]
+};
+/// The rows of a gauge_peaks file, or why it cannot be read.
+struct gauge_peaks_file {
+  std::vector<gauge_peak> rows;
+  std::string error;  ///< "" when read; else names the file (and line) and what is wrong
+};
+/// Reads a CSV with a header naming `gauge` (or `name`), `max_surface_m` and `arrival_s` columns (others ignored).
+gauge_peaks_file read_gauge_peaks(const std::string& file);
 
 /// Output stop times of a case: every output_interval, the output_times, and the end, sorted and unique.
 std::vector<double> output_stops(const case_config& c);

@@ -60,11 +60,28 @@ namespace {
 /// domain, the closed wall polygons and a quarter spacing around every wall.
 struct region_points {
   std::vector<geometry::point> pts;
+  std::vector<double> surface;  ///< surface_file regions: η at each kept point
   double h = 0, area = 0;
   geometry::clip_counts counts;
 };
 
-region_points fluid_region_points(const case_config& c, const fluid_block& b) {
+/// Over a raster bed, every lattice point of a region must have data under it: a point on a nodata cell (or off
+/// the raster) is an input error naming the region and the raster.
+void check_on_bed(const case_config& c, std::size_t n, const std::vector<geometry::point>& raw) {
+  if (!c.bed || !c.bed->grid) return;
+  const auto& g = *c.bed->grid;
+  std::size_t bad = 0;
+  geometry::point first;
+  for (const auto& p : raw)
+    if (!g.cell_value(p.x, p.y) && bad++ == 0) first = p;
+  if (bad)
+    throw engine::input_error(c.path + ": key 'fluid[" + std::to_string(n) + "]': " + std::to_string(bad) + " of " +
+                              std::to_string(raw.size()) + " lattice points lie on nodata cells of the bed raster '" +
+                              g.path + "' (bed.file), the first at (" + std::to_string(first.x) + ", " +
+                              std::to_string(first.y) + "): water may only start where the bed has data");
+}
+
+region_points fluid_region_points(const case_config& c, const fluid_block& b, std::size_t n) {
   const bool two_d = c.dimension == 2;
   region_points r;
   std::vector<geometry::point> raw;
@@ -79,7 +96,19 @@ region_points fluid_region_points(const case_config& c, const fluid_block& b) {
     r.area = rule.cell_area();
     r.h = c.h_over_dx * std::sqrt(r.area);
     const geometry::box bounds{b.x_min, b.x_max, b.y_min, b.y_max};
-    if (b.shape == "polygon") {
+    if (b.shape == "surface_file") {
+      // Water where the surface raster has data, inside the bed raster's valid area (its nodata cells are outside
+      // the domain: counted so).
+      const auto& g = *b.surface_grid;
+      const auto* bed = c.bed ? c.bed->grid.get() : nullptr;
+      raw = rule.points(bounds, [&](geometry::point p) { return g.cell_value(p.x, p.y).has_value(); });
+      if (bed) {
+        const auto n_all = raw.size();
+        std::erase_if(raw, [&](geometry::point p) { return !bed->cell_value(p.x, p.y); });
+        r.counts.outside_domain += n_all - raw.size();
+        r.counts.generated += n_all - raw.size();
+      }
+    } else if (b.shape == "polygon") {
       const geometry::polygon poly(b.polygon);
       raw = rule.points(bounds, [&](geometry::point p) { return poly.contains(p); });
     } else if (b.shape == "circle") {
@@ -90,6 +119,7 @@ region_points fluid_region_points(const case_config& c, const fluid_block& b) {
       });
     }
   }
+  if (b.shape != "surface_file") check_on_bed(c, n, raw);
   if (!two_d) {
     r.pts = std::move(raw);
     r.counts.generated = r.counts.kept = r.pts.size();
@@ -101,6 +131,8 @@ region_points fluid_region_points(const case_config& c, const fluid_block& b) {
   for (const auto& w : c.walls) pieces.push_back({{w.x0, w.y0}, {w.x1, w.y1}});
   r.pts = geometry::clip_points(raw, {c.x_min, c.x_max, c.y_min, c.y_max}, outlines, pieces, 0.25 * b.spacing,
                                 r.counts);
+  if (b.surface_grid)
+    for (const auto& p : r.pts) r.surface.push_back(*b.surface_grid->cell_value(p.x, p.y));
   return r;
 }
 }  // namespace
@@ -117,14 +149,13 @@ void add_fluid_columns(engine::particle_store& fluid) {
   fluid.add<area>();
 }
 
-void generate_fluid(const case_config& c, engine::particle_store& fluid,
-                    std::vector<std::pair<bool, double>>* surface_or_depth) {
+void generate_fluid(const case_config& c, engine::particle_store& fluid, std::vector<initial_water>* water) {
   add_fluid_columns(fluid);
   const bool two_d = c.dimension == 2;
   for (std::size_t n = 0; n < c.fluid.size(); ++n) {
     const auto& b = c.fluid[n];
-    const auto r = fluid_region_points(c, b);
-    if (surface_or_depth)
+    const auto r = fluid_region_points(c, b, n);
+    if (water)
       spdlog::info("fluid[{}] ({}, {} lattice, spacing {}): {}", n, b.shape, b.lattice.empty() ? "fitted" : b.lattice,
                    b.spacing, r.counts.describe());
     if (r.pts.empty())
@@ -145,11 +176,14 @@ void generate_fluid(const case_config& c, engine::particle_store& fluid,
       v[k] = hv[k] = static_cast<real>(b.v);
       hh[k] = h0[k] = static_cast<real>(r.h);
       A[k] = static_cast<real>(r.area);
-      if (!surface_or_depth) continue;
-      if (b.depth) {
-        surface_or_depth->emplace_back(false, *b.depth);
+      if (!water) continue;
+      const bool fit = b.fit_depth.value_or(false);
+      if (!r.surface.empty()) {
+        water->push_back({true, r.surface[m], fit});
+      } else if (b.depth) {
+        water->push_back({false, *b.depth, fit});
       } else if (b.surface.size() == 1) {
-        surface_or_depth->emplace_back(true, b.surface[0]);
+        water->push_back({true, b.surface[0], fit});
       } else {
         // Linear (1-D) or bilinear (2-D, SW SE NW NE) in the block's local coordinates.
         const double s = (px - b.x_min) / (b.x_max - b.x_min);
@@ -157,7 +191,7 @@ void generate_fluid(const case_config& c, engine::particle_store& fluid,
         const auto& e = b.surface;
         const double eta = two_d ? (1 - t) * ((1 - s) * e[0] + s * e[1]) + t * ((1 - s) * e[2] + s * e[3])
                                  : (1 - s) * e[0] + s * e[1];
-        surface_or_depth->emplace_back(true, eta);
+        water->push_back({true, eta, fit});
       }
     }
   }
@@ -197,18 +231,22 @@ namespace {
 /// raster's corner with bilinear elevations (points whose four surrounding centres are not all valid are left out).
 void generate_raster_bed(const case_config& c, engine::particle_store& bed) {
   const auto& b = *c.bed;
-  raster::raster_grid g;
-  try {
-    g = raster::read_raster(b.file, b.band);
-  } catch (const std::runtime_error& e) {
-    throw engine::input_error(e.what());
-  }
+  const auto& g = *b.grid;
+  // Manning's n: the Manning raster's cell under the particle, else (nodata, off that raster, or no raster) the
+  // constant.
+  std::size_t n_constant = 0;
+  auto n_at = [&](double px, double py) {
+    if (b.manning_grid)
+      if (auto v = b.manning_grid->cell_value(px, py)) return *v;
+    ++n_constant;
+    return b.manning;
+  };
   auto add = [&](double px, double py, double elevation, double cell) {
     const auto k = bed.append(1);
     bed.get<position_x>()[k] = static_cast<real>(px);
     bed.get<position_y>()[k] = static_cast<real>(py);
     bed.get<bed_elevation>()[k] = static_cast<real>(elevation);
-    bed.get<manning>()[k] = static_cast<real>(b.manning);
+    bed.get<manning>()[k] = static_cast<real>(n_at(px, py));
     bed.get<smoothing_length>()[k] = static_cast<real>(b.h_over_dx * std::sqrt(cell));
     bed.get<area>()[k] = static_cast<real>(cell);
   };
@@ -228,6 +266,9 @@ void generate_raster_bed(const case_config& c, engine::particle_store& bed) {
     for (const auto& p : pts) add(p.x, p.y, *g.bilinear(p.x, p.y), rule.cell_area());
   }
   if (bed.size() == 0) throw engine::input_error("raster '" + b.file + "' holds no valid cell");
+  if (b.manning_grid)
+    spdlog::info("bed.manning_file: Manning's n from '{}' at {} of {} bed particles, the constant {} at the rest",
+                 b.manning_file, bed.size() - n_constant, bed.size(), b.manning);
 }
 }  // namespace
 
@@ -254,11 +295,14 @@ void generate_bed(const case_config& c, engine::particle_store& bed) {
       bed.get<position_x>()[k] = static_cast<real>(px);
       bed.get<position_y>()[k] = static_cast<real>(c.dimension == 2 ? py : 0.0);
       bed.get<bed_elevation>()[k] = static_cast<real>(pb);
-      bed.get<manning>()[k] = static_cast<real>(pn);
+      bed.get<manning>()[k] = static_cast<real>(b.manning_given ? b.manning : pn);
       bed.get<smoothing_length>()[k] = static_cast<real>(b.h_over_dx * ps);
       bed.get<area>()[k] = static_cast<real>(c.dimension == 2 ? ps * ps : ps);
     }
     if (bed.size() == 0) throw engine::input_error("bed file '" + b.file + "' holds no particles");
+    if (b.manning_given)
+      spdlog::info("bed.manning = {} replaces the manning column of '{}' at its {} particles", b.manning, b.file,
+                   bed.size());
     return;
   }
   if (b.profile == "raster") {

@@ -30,11 +30,18 @@ void add_fluid_columns(engine::particle_store& fluid);
 void add_bed_columns(engine::particle_store& bed);
 /// Registers the columns generate_walls fills.
 void add_wall_columns(engine::particle_store& virt);
+/// How a generated fluid particle's depth is set at initialisation: from a surface elevation or a depth, and
+/// whether its mass is fitted so that the SPH depth reproduces it (`[[fluid]] fit_depth`).
+struct initial_water {
+  bool is_surface = false;  ///< value is a surface elevation η (d = η − b_i), else a depth
+  double value = 0;         ///< η or d [m]
+  bool fit = false;         ///< fit the mass to the SPH depth (water at rest on real terrain)
+};
+
 /// Appends the fluid regions' particles to `fluid`: position, velocity (both u and û), h, h0, area. For each
-/// particle, `surface_or_depth[k]` receives (is_surface, value) in append order; with it, each region's lattice
+/// particle, `water[k]` receives its initial_water in append order; with it, each region's lattice
 /// and clipping counts are logged. Throws input_error for a region left without particles.
-void generate_fluid(const case_config& c, engine::particle_store& fluid,
-                    std::vector<std::pair<bool, double>>* surface_or_depth = nullptr);
+void generate_fluid(const case_config& c, engine::particle_store& fluid, std::vector<initial_water>* water = nullptr);
 
 /// Bed elevation of an analytic profile at (x, y) (flat, plane, cosine_hump, paraboloid).
 double bed_profile(const bed_config& b, double x, double y);

@@ -77,7 +77,10 @@ memory_estimate estimate_memory(const case_config& c) {
   }
   // The generator holds a point list and a sort entry per particle besides the store.
   if (walls > 0)
-    e.parts.push_back({"wall particles", "wall[" + std::to_string(c.walls[widest].table) + "].spacing", walls,
+    e.parts.push_back({"wall particles",
+                       c.walls[widest].table == closure_wall ? std::string("bed.closure_spacing")
+                                                             : "wall[" + std::to_string(c.walls[widest].table) + "].spacing",
+                       walls,
                        walls * (wall_bytes + 5.0 * sizeof(double) + 3.0 * sizeof(std::uint64_t))});
   double buffers = 0;
   std::size_t widest_ob = 0;

@@ -308,7 +308,7 @@ void simulation::check_interrupt(const char* stage) const {
   if (interrupt_ && *interrupt_) throw engine::interrupted_error(std::string("interrupted during set-up (") + stage + ")");
 }
 
-void simulation::create_sets(std::vector<std::pair<bool, double>>* init) {
+void simulation::create_sets(std::vector<initial_water>* init) {
   auto& fluid = world_.add_set("fluid");
   check_interrupt("fluid particles");
   generate_fluid(case_, fluid, init);
@@ -343,7 +343,7 @@ void simulation::create_sets(std::vector<std::pair<bool, double>>* init) {
 }
 
 void simulation::initialise() {
-  std::vector<std::pair<bool, double>> init;
+  std::vector<initial_water> init;
   create_sets(&init);
   auto& fluid = world_.set("fluid");
   auto& st = world_.get<solver_settings>(settings_resource);
@@ -384,8 +384,8 @@ void simulation::initialise() {
     std::vector<std::uint8_t> keep(fluid.size(), 1);
     std::size_t dry = 0;
     for (std::size_t i = 0; i < fluid.size(); ++i) {
-      const auto& [is_surface, value] = init[ids[i]];
-      const double di = is_surface ? value - static_cast<double>(b[i]) : value;
+      const auto& w = init[ids[i]];
+      const double di = w.is_surface ? w.value - static_cast<double>(b[i]) : w.value;
       if (!(di > 0)) {
         keep[i] = 0;
         ++dry;
@@ -407,6 +407,7 @@ void simulation::initialise() {
   check_interrupt("pipelines");
   init_scheduler_->prepare(init_);
   init_scheduler_->run_step(world_);
+  fit_initial_depth(init);
   initial_particles_ = fluid.size();
   initial_mass_ = total_mass();
   check_interrupt("initial depth");

@@ -28,6 +28,7 @@
 #include "engine/world.hpp"
 #include "systems/commands/lost_fluid.hpp"
 #include "systems/setup/case_file.hpp"
+#include "systems/setup/initial_particles.hpp"
 #include "systems/solver/solver_settings.hpp"
 
 namespace swsph::systems {
@@ -126,7 +127,8 @@ class simulation {
  private:
   engine::pipeline_recipe make_recipe(bool initialisation);
   engine::pipeline make_pipeline(bool initialisation);
-  void create_sets(std::vector<std::pair<bool, double>>* init);
+  void create_sets(std::vector<initial_water>* init);
+  void fit_initial_depth(const std::vector<initial_water>& init);
   void finish_setup();
   void check_interrupt(const char* stage) const;
 

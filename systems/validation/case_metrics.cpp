@@ -9,6 +9,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
+#include <limits>
 #include <numeric>
 #include <sstream>
 
@@ -18,6 +19,7 @@
 #include "systems/analytic/dam_break_solutions.hpp"
 #include "systems/output/output_frames.hpp"
 #include "systems/setup/initial_particles.hpp"
+#include "systems/kernels/kernels.hpp"
 
 namespace swsph::systems {
 
@@ -128,7 +130,7 @@ void case_metrics::record_counts(simulation& sim) {
   values_["lost_mass"] = gone.mass;
 }
 
-void case_metrics::probes(simulation& /*sim*/, double t) {
+void case_metrics::probes(simulation& sim, double t) {
   for (const auto& p : case_.probes) {
     const std::string path = csv_path("probe_" + p.name + ".csv");
     const std::string header = "time,s,x,y,depth,surface,u,v";
@@ -138,12 +140,15 @@ void case_metrics::probes(simulation& /*sim*/, double t) {
     if (!csv) throw engine::input_error("cannot write '" + path + "'");
     if (fresh) csv << header << "\n";
     const double len = std::hypot(p.x1 - p.x0, p.y1 - p.y0);
+    const std::size_t pk = static_cast<std::size_t>(&p - case_.probes.data());
+    if (probe_bed_.size() <= pk) probe_bed_.resize(case_.probes.size());
     for (int k = 0; k < p.points; ++k) {
       const double f = static_cast<double>(k) / (p.points - 1);
       const double x = p.x0 + f * (p.x1 - p.x0), y = p.y0 + f * (p.y1 - p.y0);
       double d = 0, u = 0, v = 0;
       const bool wet = interpolate_at(sampler_, x, y, d, u, v);
-      const double b = (case_.bed && case_.bed->profile != "file") ? bed_profile(*case_.bed, x, y) : 0.0;
+      if (probe_bed_[pk].size() < static_cast<std::size_t>(p.points)) probe_bed_[pk].push_back(bed_at(sim, x, y));
+      const double b = probe_bed_[pk][static_cast<std::size_t>(k)];
       csv << t << "," << f * len << "," << x << "," << y << "," << (wet ? d : 0.0) << "," << (wet ? b + d : b) << ","
           << (wet ? u : 0.0) << "," << (wet ? v : 0.0) << "\n";
     }
@@ -151,14 +156,51 @@ void case_metrics::probes(simulation& /*sim*/, double t) {
   probes_started_ = true;
 }
 
-void case_metrics::gauges(simulation& sim, double t, bool final) {
+double case_metrics::bed_at(simulation& sim, double x, double y) const {
+  auto& w = sim.world();
+  if (!w.has_set("bed")) return case_.bed ? case_.bed->elevation : 0.0;  // flat (exact) or no bed
+  // The Shepard sum of the bed interpolation (systems/bed_interpolation), over every bed particle.
+  auto& bed = w.set("bed");
+  auto bx = bed.get<position_x>(), by = bed.get<position_y>(), bb = bed.get<bed_elevation>();
+  auto bh = bed.get<smoothing_length>(), bv = bed.get<area>();
+  const auto& st = sim.settings();
+  double S = 0, sb = 0;
+  with_kernel(st.kernel, [&](auto kern) {
+    for (std::size_t j = 0; j < bed.size(); ++j) {
+      const double dx = x - bx[j], dy = y - by[j];
+      const double r = std::sqrt(dx * dx + dy * dy);
+      if (r <= 1e-9 || r >= st.support * bh[j]) continue;
+      const double wv = kern.eval(static_cast<real>(r), bh[j], st.dim).w * bv[j];
+      S += wv;
+      sb += bb[j] * wv;
+    }
+  });
+  return S > 0 ? sb / S : 0.0;
+}
+
+void case_metrics::after_step(simulation& sim) {
+  if (case_.gauges.empty()) return;
+  const double t = sim.world().clock().time;
+  if (!gauge_rows_.empty() && t - gauge_rows_.back()[0] < case_.output.gauge_interval * (1 - 1e-9)) return;
+  auto& f = sim.world().set("fluid");
+  const auto& st = sim.settings();
+  sampler_.build(sim.scheduler().par(), f.get<position_x>(), f.get<position_y>(), f.get<smoothing_length>(),
+                 f.get<mass>(), f.get<density>(), f.get<depth>(), f.get<velocity_x>(), f.get<velocity_y>(),
+                 st.kernel, st.support, st.dim);
+  sample_gauges(sim, t);
+}
+
+void case_metrics::sample_gauges(simulation& sim, double t) {
+  if (!gauge_rows_.empty() && !(gauge_rows_.back()[0] < t)) return;  // sampled at this time already
+  if (gauge_bed_.empty())
+    for (const auto& g : case_.gauges) gauge_bed_.push_back(bed_at(sim, g.x, g.y));
   std::vector<double> row{t};
   auto& f = sim.world().set("fluid");
-  for (const auto& g : case_.gauges) {
+  for (std::size_t k = 0; k < case_.gauges.size(); ++k) {
+    const auto& g = case_.gauges[k];
     double d = 0, u = 0, v = 0;
     const bool wet = interpolate_at(sampler_, g.x, g.y, d, u, v);
-    double b = 0;
-    if (case_.bed && case_.bed->profile != "file") b = bed_profile(*case_.bed, g.x, g.y);
+    const double b = gauge_bed_[k];
     row.insert(row.end(), {wet ? d : 0.0, wet ? b + d : b, wet ? u : 0.0, wet ? v : 0.0});
     if (case_.output.gauge_columns.empty()) continue;
     const double weight = wet ? sampler_.at(g.x, g.y).weight : 0.0;
@@ -167,7 +209,45 @@ void case_metrics::gauges(simulation& sim, double t, bool final) {
   }
   if (!out_dir_.empty()) write_gauge_row(row);
   gauge_rows_.push_back(std::move(row));
+}
+
+void case_metrics::gauges(simulation& sim, double t, bool final) {
+  sample_gauges(sim, t);
   if (final && case_.reference.type == "gauges") compare_gauges();
+  if (final && case_.reference.type == "gauge_peaks") compare_gauge_peaks();
+}
+
+void case_metrics::compare_gauge_peaks() {
+  const auto file = read_gauge_peaks(case_.reference.file);
+  if (!file.error.empty()) throw engine::input_error(case_.path + ": key 'reference.file': " + file.error);
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  double sum_abs = 0, sum_rel = 0;
+  for (const auto& p : file.rows) {
+    const auto it = std::find_if(case_.gauges.begin(), case_.gauges.end(), [&](const auto& g) { return g.name == p.name; });
+    const std::size_t g = static_cast<std::size_t>(it - case_.gauges.begin());
+    const std::size_t col = 1 + gauge_stride() * g;  // depth; surface is col + 1
+    // Arrival as for measured series: the depth rises arrival_depth above its first value (or exceeds it).
+    const double dz = case_.reference.arrival_depth;
+    const double d0 = gauge_rows_.front()[col];
+    const double on = d0 > dz ? d0 + dz : dz;
+    double peak = -std::numeric_limits<double>::infinity(), arrival = nan;
+    for (const auto& r : gauge_rows_) {
+      peak = std::max(peak, r[col + 1]);
+      if (std::isnan(arrival) && r[col] > on) arrival = r[0];
+    }
+    const double err = peak - p.max_surface;
+    const double rel = p.arrival > 0 ? std::abs(arrival - p.arrival) / p.arrival : nan;
+    values_[p.name + "_max_surface_m"] = peak;
+    values_[p.name + "_max_surface_error_m"] = err;
+    values_[p.name + "_arrival_s"] = arrival;
+    values_[p.name + "_arrival_error_s"] = arrival - p.arrival;
+    values_[p.name + "_arrival_relative_error"] = rel;
+    sum_abs += std::abs(err);
+    sum_rel += rel;
+  }
+  const double n = static_cast<double>(file.rows.size());
+  values_["model_gauges_max_surface_mae_m"] = sum_abs / n;
+  values_["model_gauges_arrival_mean_relative_error"] = sum_rel / n;
 }
 
 // gauges.csv grows by one flushed row per output, so a run that stops early (killed, or an error mid-run)

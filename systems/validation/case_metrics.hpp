@@ -22,10 +22,17 @@
 ///    CSV rest_series.csv;
 ///  - with [[probe]]s: probe_<name>.csv (time, s, x, y, depth, surface, u, v at every output);
 ///  - with [[gauge]]s: gauges.csv (time, then <name>_depth, <name>_surface, <name>_u, <name>_v per gauge, and
-///    <name>_<column> for each of [output] gauge_columns), the Shepard-interpolated values at each output
-///    (0 where the gauge is dry), one flushed row per output (a restart into the same directory keeps the
-///    earlier rows); with [splitting]: splits_total, with [merging]: merges_total, and with
-///    either particle_count.csv;
+///    <name>_<column> for each of [output] gauge_columns), the Shepard-interpolated values after every step
+///    ([output] gauge_interval apart if set) and at every output (0 where the gauge is dry; the surface is the
+///    bed as the fluid sees it, the Shepard interpolation of the bed particles, plus the depth), one flushed row
+///    per sample (a restart into the same directory keeps the earlier rows); with [splitting]: splits_total,
+///    with [merging]: merges_total, and with either particle_count.csv;
+///  - gauge_peaks (measured maxima and arrival times): per gauge <name>_max_surface_m (the largest sampled
+///    surface), <name>_max_surface_error_m (computed − measured), <name>_arrival_s (the first sample whose depth
+///    exceeds arrival_depth; null if none), <name>_arrival_error_s (computed − measured) and
+///    <name>_arrival_relative_error (|computed − measured| / measured); over the listed gauges
+///    model_gauges_max_surface_mae_m (mean |max surface error|) and model_gauges_arrival_mean_relative_error
+///    (mean of the relative arrival errors; null if a gauge is never reached);
 ///  - gauges (measured series): per gauge <name>_nmae (mean |c − e| over the measured samples in the run's
 ///    time span, c linearly interpolated from the outputs, divided by the measured peak), <name>_peak_error
 ///    ((max c − max e)/max e), <name>_arrival_error_s (computed − measured arrival: the first time the depth
@@ -59,6 +66,11 @@ class case_metrics {
   case_metrics(const case_config& c, std::string out_dir);
   /// Records the state at time `t` (call after initialisation with t = 0, and at each output stop).
   void observe(simulation& sim, double t, bool final);
+  /// Samples the gauges after a step when [output] gauge_interval has passed since their last sample (0: every
+  /// step); observe() samples them at every output as well.
+  void after_step(simulation& sim);
+  /// Sets a metric computed by the caller (the run's wall time, its steps, its mass balance error).
+  void set(const std::string& name, double value) { values_[name] = value; }
   /// Refreshes the values that count the whole run from the current state: particles_final, wall_crossings,
   /// wall_reflections, splits_total, merges_total, lost_particles, lost_mass (observe() calls it; call it
   /// before write_json() when a run stops between outputs, so metrics.json tells the final state).
@@ -76,6 +88,9 @@ class case_metrics {
   void gauges(simulation& sim, double t, bool final);
   void probes(simulation& sim, double t);
   void compare_gauges();
+  void compare_gauge_peaks();
+  void sample_gauges(simulation& sim, double t);
+  double bed_at(simulation& sim, double x, double y) const;
   void write_gauge_row(const std::vector<double>& row);
   std::string csv_path(const std::string& name) const;
 
@@ -93,6 +108,8 @@ class case_metrics {
   std::size_t gauge_stride() const { return 4 + case_.output.gauge_columns.size(); }
   std::vector<std::pair<double, std::size_t>> counts_;  // particle count per output
   shepard_sampler sampler_;  // the fluid binned once per observation (gauges, probes, Thacker centre)
+  std::vector<double> gauge_bed_;  // the bed at each gauge as the fluid sees it (fixed: bed particles do not move)
+  std::vector<std::vector<double>> probe_bed_;  // the same at every point of every probe
 };
 
 /// Shepard SPH interpolation of depth and velocity at a point from a sampler built on the fluid particles

@@ -18,6 +18,7 @@ void read_bed_table(const std::string& path, const toml::table& tab, case_config
       b.profile != "paraboloid" && b.profile != "file" && b.profile != "raster")
     t.fail("profile", "flat, plane, blocks, cosine_hump, paraboloid, file or raster, got '" + b.profile + "'");
   b.h_over_dx = t.positive("h_over_dx", 1.2);
+  b.manning_given = t.has("manning");
   b.manning = read_nonneg(t, "manning", 0.0);
   if (b.profile == "file" || b.profile == "raster") {
     auto f = t.text("file");
@@ -29,6 +30,12 @@ void read_bed_table(const std::string& path, const toml::table& tab, case_config
     if (!two_d) t.fail("profile", "a 2-D case for a raster bed");
     b.band = read_count(t, "band", 1, 1);
     b.spacing = t.positive("spacing", 0.0);
+    if (t.has("manning_file")) b.manning_file = read_data_file(t, path, "manning_file", "a raster of Manning's n");
+    b.closure = t.text("closure").value_or("walls");
+    if (b.closure != "walls" && b.closure != "none")
+      t.fail("closure", "\"walls\" (closed walls along the raster's valid-data area) or \"none\", got '" + b.closure + "'");
+    b.closure_spacing = t.positive("closure_spacing", 0.5 * c.fluid.front().spacing);
+    b.closure_inset = t.positive("closure_inset", b.closure_spacing);
   } else if (b.profile != "file") {
     b.spacing = b.profile == "flat" ? t.positive("spacing", c.fluid.empty() ? 1.0 : c.fluid.front().spacing)
                                     : t.positive("spacing");

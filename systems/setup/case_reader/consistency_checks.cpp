@@ -8,10 +8,23 @@
 
 namespace swsph::systems::case_reader {
 
+namespace {
+/// A gauge_peaks reference: a header with a name column (`gauge` or `name`), max_surface_m and arrival_s, and a
+/// row for every listed gauge that names a case gauge (lower-cased).
+void check_gauge_peaks(const std::string& path, const case_config& c) {
+  const auto rows = read_gauge_peaks(c.reference.file);
+  if (!rows.error.empty()) throw input_error(path + ": key 'reference.file': " + rows.error);
+  for (const auto& r : rows.rows)
+    if (std::none_of(c.gauges.begin(), c.gauges.end(), [&](const gauge_config& g) { return g.name == r.name; }))
+      throw input_error(path + ": key 'reference.file': '" + c.reference.file + "' lists gauge '" + r.name +
+                        "', which is not a [[gauge]] of the case");
+}
+}  // namespace
+
 void check_consistency(const std::string& path, const case_config& c) {
   const bool two_d = c.dimension == 2;
-  if (c.reference.type == "gauges" && c.gauges.empty())
-    throw input_error(path + ": [reference] type = \"gauges\" needs [[gauge]] tables");
+  if ((c.reference.type == "gauges" || c.reference.type == "gauge_peaks") && c.gauges.empty())
+    throw input_error(path + ": [reference] type = \"" + c.reference.type + "\" needs [[gauge]] tables");
   if (!c.output.gauge_columns.empty() && c.gauges.empty())
     throw input_error(path + ": key 'output.gauge_columns': expected [[gauge]] tables to sample the columns at");
   // Consistency checks across tables.
@@ -21,12 +34,17 @@ void check_consistency(const std::string& path, const case_config& c) {
   };
   for (std::size_t g = 0; g < c.gauges.size(); ++g) {
     const auto& gc = c.gauges[g];
+    const bool from_file = gc.key.find(".file") != std::string::npos;
     if (!inside(gc.x, gc.y))
-      throw input_error(path + ": key 'gauge[" + std::to_string(g) + "].x': the gauge lies outside the [domain]");
+      throw input_error(path + ": key '" + gc.key + (from_file ? "" : ".x") + "': the gauge lies outside the [domain]");
+    if (c.bed && c.bed->grid && !c.bed->grid->cell_value(gc.x, gc.y))
+      throw input_error(path + ": key '" + gc.key + (from_file ? "" : ".x") +
+                        "': the gauge lies on a nodata cell of the bed raster '" + c.bed->grid->path +
+                        "' (bed.file), outside the domain's valid area");
     for (std::size_t h = 0; h < g; ++h)
       if (c.gauges[h].name == gc.name)
-        throw input_error(path + ": key 'gauge[" + std::to_string(g) + "].name': '" + gc.name +
-                          "' is used by gauge[" + std::to_string(h) + "] too");
+        throw input_error(path + ": key '" + gc.key + (from_file ? "" : ".name") + "': '" + gc.name +
+                          "' is used by " + c.gauges[h].key + " too");
   }
   for (const auto& s : c.walls) {
     if (!inside(s.x0, s.y0) || !inside(s.x1, s.y1))
@@ -61,6 +79,7 @@ void check_consistency(const std::string& path, const case_config& c) {
   if (c.t_end / c.output_interval > max_outputs)
     throw input_error(path + ": key 'time.output_interval': gives " + table_reader::fmt(c.t_end / c.output_interval) +
                       " outputs (more than " + table_reader::fmt(max_outputs) + ")");
+  if (c.reference.type == "gauge_peaks") check_gauge_peaks(path, c);
   if (c.reference.type == "gauges") {
     std::ifstream mf(c.reference.file);
     std::string header;

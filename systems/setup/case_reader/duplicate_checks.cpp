@@ -11,6 +11,9 @@
 namespace swsph::systems::case_reader {
 
 std::string wall_name(const wall_segment& s) {
+  if (s.table == closure_wall)
+    return "the closure wall of the bed raster (bed.closure, ring " + std::to_string(s.ring + 1) + " segment " +
+           std::to_string(s.part + 1) + ")";
   const std::string t = "[[wall]] " + std::to_string(s.table);
   return s.part == 0 ? t : t + " (polyline segment " + std::to_string(s.part) + ")";
 }

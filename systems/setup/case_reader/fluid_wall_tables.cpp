@@ -10,6 +10,41 @@
 
 namespace swsph::systems::case_reader {
 
+std::vector<wall_segment> wall_path_segments(const std::vector<geometry::point>& pts, bool closed, bool left,
+                                             double spacing, std::size_t table) {
+  const std::size_t nseg = closed ? pts.size() : pts.size() - 1;
+  const double sgn = left ? 1.0 : -1.0;
+  std::vector<wall_segment> segs;
+  for (std::size_t k = 0; k < nseg; ++k) {
+    const auto [x0, y0] = pts[k];
+    const auto [x1, y1] = pts[(k + 1) % pts.size()];
+    const double len = std::hypot(x1 - x0, y1 - y0);
+    wall_segment s;
+    s.x0 = x0;
+    s.y0 = y0;
+    s.x1 = x1;
+    s.y1 = y1;
+    s.nx = -sgn * (y1 - y0) / len;  // left normal of the direction (-ty, tx)
+    s.ny = sgn * (x1 - x0) / len;
+    s.spacing = spacing;
+    s.table = table;
+    s.part = k;
+    segs.push_back(s);
+  }
+  for (std::size_t k = 0; k < nseg; ++k) {
+    const bool has_next = closed || k + 1 < nseg;
+    if (!has_next) continue;
+    auto& a = segs[k];
+    auto& b = segs[(k + 1) % nseg];
+    const double tbx = b.x1 - b.x0, tby = b.y1 - b.y0;
+    if (a.nx * tbx + a.ny * tby > 1e-12 * std::hypot(tbx, tby)) {
+      a.extend_end = true;
+      b.extend_start = true;
+    }
+  }
+  return segs;
+}
+
 namespace {
 
 /// A list of points [[x, y], ...] of at least `min` points (the messages name `k`).
@@ -52,43 +87,20 @@ bool fluid_inside_from_geometry(const geometry::polygon& wall, const case_config
   return false;
 }
 
-/// Appends the segments of a wall path (closed or open) with normals towards the fluid, on the left of the
-/// direction of travel when `left`. At every interior vertex whose corner is concave seen from the fluid
-/// (interior angle <= 180 deg, i.e. the next segment turns towards the fluid) both segments get one extra
-/// particle beyond the vertex (scheme.md §4 corner markers).
+/// Fails when two consecutive points of a wall path repeat.
+void check_distinct(table_reader& t, const std::string& key, const std::vector<geometry::point>& pts, bool closed) {
+  const std::size_t nseg = closed ? pts.size() : pts.size() - 1;
+  for (std::size_t k = 0; k < nseg; ++k) {
+    const auto& a = pts[k];
+    const auto& b = pts[(k + 1) % pts.size()];
+    if (a.x == b.x && a.y == b.y) t.fail(key, "distinct consecutive points (point " + std::to_string(k + 1) + " repeats)");
+  }
+}
+
 void add_wall_path(table_reader& t, const std::string& key, const std::vector<geometry::point>& pts, bool closed,
                    bool left, double spacing, bool ext_start, bool ext_end, std::size_t table, case_config& c) {
-  const std::size_t nseg = closed ? pts.size() : pts.size() - 1;
-  const double sgn = left ? 1.0 : -1.0;
-  std::vector<wall_segment> segs;
-  for (std::size_t k = 0; k < nseg; ++k) {
-    const auto [x0, y0] = pts[k];
-    const auto [x1, y1] = pts[(k + 1) % pts.size()];
-    const double len = std::hypot(x1 - x0, y1 - y0);
-    if (!(len > 0)) t.fail(key, "distinct consecutive points (point " + std::to_string(k + 1) + " repeats)");
-    wall_segment s;
-    s.x0 = x0;
-    s.y0 = y0;
-    s.x1 = x1;
-    s.y1 = y1;
-    s.nx = -sgn * (y1 - y0) / len;  // left normal of the direction (-ty, tx)
-    s.ny = sgn * (x1 - x0) / len;
-    s.spacing = spacing;
-    s.table = table;
-    s.part = k;
-    segs.push_back(s);
-  }
-  for (std::size_t k = 0; k < nseg; ++k) {
-    const bool has_next = closed || k + 1 < nseg;
-    if (!has_next) continue;
-    auto& a = segs[k];
-    auto& b = segs[(k + 1) % nseg];
-    const double tbx = b.x1 - b.x0, tby = b.y1 - b.y0;
-    if (a.nx * tbx + a.ny * tby > 1e-12 * std::hypot(tbx, tby)) {
-      a.extend_end = true;
-      b.extend_start = true;
-    }
-  }
+  check_distinct(t, key, pts, closed);
+  auto segs = wall_path_segments(pts, closed, left, spacing, table);
   if (!closed) {
     segs.front().extend_start = segs.front().extend_start || ext_start;
     segs.back().extend_end = segs.back().extend_end || ext_end;
@@ -178,6 +190,10 @@ void read_fluid_tables(const std::string& path, const toml::array& arr, case_con
       const auto& [cx, cy] = f.circle.centre;
       const double r = f.circle.radius;
       std::tie(f.x_min, f.x_max, f.y_min, f.y_max) = std::tuple{cx - r, cx + r, cy - r, cy + r};
+    } else if (two_d && tab.contains("surface_file")) {
+      // The extent (the raster's, within the domain) is set once the raster is read (terrain.cpp).
+      f.shape = "surface_file";
+      f.surface_file = read_data_file(t, path, "surface_file", "a raster of the surface elevation");
     } else {
       auto x = t.range("x");
       if (!x) t.fail("x", "an array [min, max] (the key is missing)");
@@ -200,10 +216,14 @@ void read_fluid_tables(const std::string& path, const toml::array& arr, case_con
       f.lattice = "square";
     }
     f.spacing = t.positive("spacing");
+    if (t.has("fit_depth")) f.fit_depth = read_bool(t, tab, "fit_depth", false);
     f.depth = t.number("depth", "a depth in m (>= 0)");
     f.surface = read_surface(t, tab, two_d ? 4 : 2);
+    if (f.shape == "surface_file" && (f.depth || !f.surface.empty()))
+      t.fail(f.depth ? "depth" : "surface", "nothing for a surface_file region (its surface is the raster's)");
     if (f.depth && !f.surface.empty()) t.fail("depth", "either depth or surface, not both");
-    if (!f.depth && f.surface.empty()) t.fail("depth", "a depth (or a surface elevation) (both keys are missing)");
+    if (!f.depth && f.surface.empty() && f.shape != "surface_file")
+      t.fail("depth", "a depth (or a surface elevation) (both keys are missing)");
     if (f.depth && *f.depth < 0) t.fail("depth", "a depth >= 0, got " + table_reader::fmt(*f.depth));
     if (f.surface.size() > 1 && f.shape != "rectangle")
       t.fail("surface", "one surface elevation for a " + f.shape + " region (corner values need a rectangle)");
@@ -213,8 +233,8 @@ void read_fluid_tables(const std::string& path, const toml::array& arr, case_con
     }
     t.finish();
     const double eps = 1e-9 * std::max(1.0, std::abs(c.x_max - c.x_min));
-    if (f.x_min < c.x_min - eps || f.x_max > c.x_max + eps ||
-        (two_d && (f.y_min < c.y_min - eps || f.y_max > c.y_max + eps)))
+    if (f.shape != "surface_file" && (f.x_min < c.x_min - eps || f.x_max > c.x_max + eps ||
+        (two_d && (f.y_min < c.y_min - eps || f.y_max > c.y_max + eps))))
       throw input_error(path + ": fluid[" + std::to_string(b) + "] lies (partly) outside the [domain]");
     c.fluid.push_back(f);
   }

@@ -131,6 +131,9 @@ void read_reference_table(const std::string& path, const toml::table& tab, case_
     r.file = (fs::path(path).parent_path() / *f).string();
     if (!fs::exists(r.file, ec)) t.fail("file", "an existing file, but '" + r.file + "' does not exist");
     r.arrival_depth = t.positive("arrival_depth", 0.005);
+  } else if (r.type == "gauge_peaks") {
+    r.file = read_data_file(t, path, "file", "a CSV of measured gauge maxima and arrival times");
+    r.arrival_depth = t.positive("arrival_depth", 0.005);
   } else if (r.type == "uniform_flow" || r.type == "steady_flow") {
     if (r.type == "uniform_flow") {
       r.depth = t.positive("depth");
@@ -143,7 +146,7 @@ void read_reference_table(const std::string& path, const toml::table& tab, case_
     std::tie(r.x_min, r.x_max) = x ? *x : std::pair{c.x_min, c.x_max};
     r.after = read_nonneg(t, "after", 0.0);
   } else if (r.type != "none") {
-    t.fail("type", "none, ritter, stoker, lake_at_rest, thacker, gauges, uniform_flow or steady_flow, got '" +
+    t.fail("type", "none, ritter, stoker, lake_at_rest, thacker, gauges, gauge_peaks, uniform_flow or steady_flow, got '" +
                        r.type + "'");
   }
   t.finish();
@@ -178,6 +181,7 @@ void read_output_table(const std::string& path, const toml::table& tab, case_con
   }
   o.raster_cell = read_nonneg(t, "raster_cell", 0.0);
   if (o.raster_cell > 0 && !two_d) t.fail("raster_cell", "0 in a 1-D case (rasters are 2-D)");
+  o.gauge_interval = read_nonneg(t, "gauge_interval", 0.0);
   o.gauge_columns = read_strings(t, tab, "gauge_columns", "fluid column names");
   for (std::size_t k = 0; k < o.gauge_columns.size(); ++k) {
     if (o.gauge_columns[k] == "depth")

@@ -3,6 +3,8 @@
 
 #include "systems/setup/case_reader/table_reader.hpp"
 
+#include <filesystem>
+
 namespace swsph::systems::case_reader {
 
 /// Reads the numbers of a surface specification: a number or an array of `want` numbers.
@@ -41,6 +43,16 @@ double read_nonneg(table_reader& t, const std::string& k, double fallback) {
   if (!v) return fallback;
   if (*v < 0) t.fail(k, "a number >= 0, got " + table_reader::fmt(*v));
   return *v;
+}
+
+std::string read_data_file(table_reader& t, const std::string& case_path, const std::string& k, const std::string& what) {
+  namespace fs = std::filesystem;
+  auto f = t.text(k);
+  if (!f) t.fail(k, what + " file name (the key is missing)");
+  const std::string file = (fs::path(case_path).parent_path() / *f).string();
+  std::error_code ec;
+  if (!fs::exists(file, ec)) t.fail(k, "an existing file, but '" + file + "' does not exist");
+  return file;
 }
 
 std::pair<double, double> read_point(table_reader& t, const std::string& k) {

@@ -165,6 +165,9 @@ bool read_bool(table_reader& t, const toml::table& tab, const std::string& k, bo
 int read_count(table_reader& t, const std::string& k, int fallback, int min);
 /// A number >= 0 (`fallback` when absent).
 double read_nonneg(table_reader& t, const std::string& k, double fallback);
+/// A required data file name `k`, resolved against the case file's folder; it must exist (`what` says what it
+/// holds, for the message when the key is missing).
+std::string read_data_file(table_reader& t, const std::string& case_path, const std::string& k, const std::string& what);
 /// A required point [x, y].
 std::pair<double, double> read_point(table_reader& t, const std::string& k);
 /// A snake_case name (a-z, 0-9, _), as gauges, probes and plug-ins are named.

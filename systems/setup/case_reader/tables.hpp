@@ -52,6 +52,17 @@ void check_consistency(const std::string& path, const case_config& c);
 /// repeats another, rectangular fluid regions that overlap (touching edges are fine). Each is an input_error naming both
 /// tables by the file's own index ([[wall]] 2, open_boundary[1], fluid[3]).
 void check_duplicates(const std::string& path, const case_config& c);
+/// The segments of a wall path (closed or open) with normals towards the fluid, on the left of the direction of
+/// travel when `left`, from table `table`. At every interior vertex whose corner is concave seen from the fluid
+/// (interior angle <= 180 deg, i.e. the next segment turns towards the fluid) both segments get one extra
+/// particle beyond the vertex (scheme.md §4 corner markers). Consecutive points must differ.
+std::vector<wall_segment> wall_path_segments(const std::vector<geometry::point>& pts, bool closed, bool left,
+                                             double spacing, std::size_t table);
+/// After [bed]: the terrain of a raster bed and the raster fluid regions. Reads the bed raster (and a Manning
+/// raster) once, checks that the rasters share a CRS, builds the closure walls along the valid-data area
+/// ([bed] closure = "walls"), reads every surface_file region's raster and sets its extent, checks that
+/// fluid regions lie on the bed raster, and resolves the default of [[fluid]] fit_depth.
+void resolve_terrain(const std::string& path, case_config& c);
 /// How a wall segment is named in messages: "[[wall]] T" or "[[wall]] T (polyline segment P)".
 std::string wall_name(const wall_segment& s);
 

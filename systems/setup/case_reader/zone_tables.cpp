@@ -3,6 +3,11 @@
 
 #include "systems/setup/case_reader/tables.hpp"
 
+#include <cctype>
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+
 namespace swsph::systems::case_reader {
 
 namespace {
@@ -63,10 +68,71 @@ void read_merging_table(const std::string& path, const toml::table& tab, case_co
   t.finish();
 }
 
+namespace {
+/// The gauges of a point file (`[[gauge]] file = ...`): a CSV with a header naming a `name` (or `gauge`) column
+/// and `x`, `y` (or `x_m`, `y_m`) columns, one gauge per row; names are lower-cased ("S6" → "s6") and must then
+/// be snake_case. `key` names the table in messages.
+void read_gauge_file(const std::string& path, const std::string& key, const std::string& file, bool two_d,
+                     const std::string& measured_suffix, case_config& c) {
+  std::ifstream f(file);
+  std::string line;
+  if (!f || !std::getline(f, line)) throw input_error(path + ": key '" + key + ".file': cannot read '" + file + "'");
+  std::vector<std::string> cols;
+  {
+    std::stringstream ss(line);
+    std::string col;
+    while (std::getline(ss, col, ',')) cols.push_back(col);
+  }
+  auto column = [&](std::initializer_list<const char*> names) -> std::size_t {
+    for (const char* n : names)
+      for (std::size_t k = 0; k < cols.size(); ++k)
+        if (cols[k] == n) return k;
+    std::string want;
+    for (const char* n : names) want += (want.empty() ? "'" : " or '") + std::string(n) + "'";
+    throw input_error(path + ": key '" + key + ".file': '" + file + "' has no column " + want + " in its header");
+  };
+  const std::size_t cn = column({"name", "gauge"}), cx = column({"x", "x_m"});
+  const std::size_t cy = two_d ? column({"y", "y_m"}) : 0;
+  std::size_t lineno = 1;
+  while (std::getline(f, line)) {
+    ++lineno;
+    if (line.empty() || line[0] == '#') continue;
+    std::vector<std::string> cells;
+    std::stringstream ss(line);
+    std::string cell;
+    while (std::getline(ss, cell, ',')) cells.push_back(cell);
+    const std::string where = path + ": key '" + key + ".file': " + file + ":" + std::to_string(lineno) + ": ";
+    if (cells.size() < cols.size()) throw input_error(where + "expected " + std::to_string(cols.size()) + " columns");
+    gauge_config gc;
+    gc.name = cells[cn];
+    for (auto& ch : gc.name) ch = static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
+    if (!snake_case(gc.name)) throw input_error(where + "the gauge name '" + cells[cn] + "' is not a snake_case name once lower-cased");
+    char* end = nullptr;
+    gc.x = std::strtod(cells[cx].c_str(), &end);
+    const bool x_ok = end != cells[cx].c_str() && std::isfinite(gc.x);
+    gc.y = two_d ? std::strtod(cells[cy].c_str(), &end) : 0.0;
+    if (!x_ok || (two_d && (end == cells[cy].c_str() || !std::isfinite(gc.y))))
+      throw input_error(where + "expected numbers in the x and y columns");
+    gc.measured = gc.name + measured_suffix;
+    gc.key = key + ".file (" + file + ":" + std::to_string(lineno) + ", gauge '" + gc.name + "')";
+    c.gauges.push_back(gc);
+  }
+}
+}  // namespace
+
 void read_gauge_tables(const std::string& path, const toml::array& arr, case_config& c) {
   const bool two_d = c.dimension == 2;
   for (std::size_t g = 0; g < arr.size(); ++g) {
-    table_reader t(path, "gauge[" + std::to_string(g) + "]", *arr[g].as_table());
+    const std::string key = "gauge[" + std::to_string(g) + "]";
+    table_reader t(path, key, *arr[g].as_table());
+    if (t.has("file")) {
+      for (const char* k : {"name", "x", "y", "measured"})
+        if (t.has(k)) t.fail(k, "nothing beside file (the file gives every gauge's name and position)");
+      const auto file = read_data_file(t, path, "file", "a CSV of gauge points");
+      t.finish();
+      read_gauge_file(path, key, file, two_d, "_m", c);
+      continue;
+    }
     gauge_config gc;
     gc.name = t.text("name").value_or("");
     if (!snake_case(gc.name))
@@ -74,6 +140,7 @@ void read_gauge_tables(const std::string& path, const toml::array& arr, case_con
     gc.x = t.required_number("x", "the gauge x in m");
     gc.y = two_d ? t.required_number("y", "the gauge y in m") : 0.0;
     gc.measured = t.text("measured").value_or(gc.name + "_m");
+    gc.key = key;
     t.finish();
     c.gauges.push_back(gc);
   }

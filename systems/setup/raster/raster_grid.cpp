@@ -5,7 +5,9 @@
 
 #include <cpl_error.h>
 #include <gdal_priv.h>
+#include <ogr_spatialref.h>
 
+#include <algorithm>
 #include <cmath>
 #include <memory>
 #include <stdexcept>
@@ -33,6 +35,31 @@ std::optional<double> raster_grid::bilinear(double x, double y) const {
   if (!valid(i0, j0) || !valid(i1, j0) || !valid(i0, j1) || !valid(i1, j1)) return std::nullopt;
   const double s = fi - i0, t = fj - j0;
   return (1 - t) * ((1 - s) * at(i0, j0) + s * at(i1, j0)) + t * ((1 - s) * at(i0, j1) + s * at(i1, j1));
+}
+
+std::optional<std::pair<int, int>> raster_grid::cell_of(double x, double y) const {
+  const double fi = (x - transform[0]) / transform[1], fj = (y - transform[3]) / transform[5];
+  if (!(fi >= 0 && fj >= 0 && fi < nx && fj < ny)) return std::nullopt;
+  return std::pair{static_cast<int>(fi), static_cast<int>(fj)};
+}
+
+std::optional<double> raster_grid::cell_value(double x, double y) const {
+  const auto c = cell_of(x, y);
+  if (!c || !valid(c->first, c->second)) return std::nullopt;
+  return at(c->first, c->second);
+}
+
+std::array<double, 4> raster_grid::extent() const {
+  const double x0 = transform[0], x1 = x0 + nx * transform[1];
+  const double y0 = transform[3], y1 = y0 + ny * transform[5];
+  return {std::min(x0, x1), std::max(x0, x1), std::min(y0, y1), std::max(y0, y1)};
+}
+
+bool same_crs(const std::string& a_wkt, const std::string& b_wkt) {
+  if (a_wkt.empty() || b_wkt.empty()) return a_wkt.empty() && b_wkt.empty();
+  OGRSpatialReference a, b;
+  if (a.importFromWkt(a_wkt.c_str()) != OGRERR_NONE || b.importFromWkt(b_wkt.c_str()) != OGRERR_NONE) return a_wkt == b_wkt;
+  return a.IsSame(&b);
 }
 
 raster_grid read_raster(const std::string& path, int band) {

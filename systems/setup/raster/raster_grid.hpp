@@ -32,7 +32,17 @@ struct raster_grid {
   /// Bilinear interpolation between the four cell centres around (x, y); std::nullopt outside the centres'
   /// hull or when one of the four is nodata.
   std::optional<double> bilinear(double x, double y) const;
+  /// The cell (i, j) holding (x, y), std::nullopt outside the raster.
+  std::optional<std::pair<int, int>> cell_of(double x, double y) const;
+  /// The value of the cell holding (x, y), std::nullopt outside the raster or on a nodata cell.
+  std::optional<double> cell_value(double x, double y) const;
+  /// The extent (x_min, x_max, y_min, y_max) of the cells.
+  std::array<double, 4> extent() const;
 };
+
+/// Whether two CRS (as WKT) are the same (OGRSpatialReference::IsSame); two empty strings are the same, an
+/// empty and a non-empty one are not.
+bool same_crs(const std::string& a_wkt, const std::string& b_wkt);
 
 /// Reads band `band` (1-based) of `path`. Throws std::runtime_error naming the file and GDAL's reason when GDAL
 /// cannot open it, the band does not exist, or the raster is rotated.

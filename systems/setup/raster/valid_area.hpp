@@ -1,0 +1,27 @@
+#pragma once
+/// \file valid_area.hpp
+/// The valid-data area of a raster (the cells that hold data) as closed rings, for the walls that close a raster
+/// domain: GDALPolygonize of the valid mask (4-connected cells), shrunk by `inset` (a GEOS buffer of −inset) and
+/// simplified at `tolerance` (Douglas-Peucker preserving topology, OGRGeometry::SimplifyPreserveTopology). The
+/// simplified rings stay within `tolerance` of the shrunk area, so with tolerance <= inset they run inside the
+/// valid cells: whatever they enclose has data under it. Parts that vanish when shrunk (valid patches narrower
+/// than 2·inset) are left out. This header does not include GDAL (library swsph_setup_gdal).
+
+#include <vector>
+
+#include "systems/setup/geometry/polygon.hpp"
+#include "systems/setup/raster/raster_grid.hpp"
+
+namespace swsph::systems::raster {
+
+/// A ring of the valid area: its vertices (closed implicitly, no repeated point) and its role.
+struct area_ring {
+  std::vector<geometry::point> vertices;  ///< the ring, counter-clockwise when outer, clockwise when a hole
+  bool outer = true;                      ///< bounds a valid part from outside (false: a nodata hole inside it)
+};
+
+/// The rings of `g`'s valid area, shrunk by `inset` and simplified at `tolerance` (both in the raster's units).
+/// Throws std::runtime_error naming the raster when GDAL or GEOS fails, or when no part survives the inset.
+std::vector<area_ring> valid_area_rings(const raster_grid& g, double inset, double tolerance);
+
+}  // namespace swsph::systems::raster

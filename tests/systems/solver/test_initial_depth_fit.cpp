@@ -1,0 +1,94 @@
+// Proves that water at rest starts flat on steep terrain: in a closed raster valley with 0.6 banks and a wavy floor, a
+// reservoir given by its surface (12 m) has every particle's SPH surface b_i + d_i within 1 cm of 12 m after the
+// mass fit (fit_depth, the default over a raster bed), while the unfitted start is off by decimetres.
+#include <doctest/doctest.h>
+#include <gdal_priv.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <filesystem>
+
+#include "components/particle.hpp"
+#include "components/shallow_water.hpp"
+#include "systems/solver/simulation.hpp"
+#include "test_support.hpp"
+
+using namespace swsph;
+namespace fs = std::filesystem;
+
+namespace {
+/// A closed valley: banks of slope 0.6 either side of y = 30 m, ends rising as 0.004 (x − 60)², a 1 m wave along
+/// the floor; a surface at 12 m wets |x − 60| < ~54 m and |y − 30| < ~20 m, with shorelines all round.
+double valley(double x, double y) {
+  return 0.004 * (x - 60) * (x - 60) + std::sin(x / 8.0) + 0.6 * std::abs(y - 30.0);
+}
+
+fs::path write_valley() {
+  const auto dir = fs::temp_directory_path() / ("swsph_depth_fit_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  GDALAllRegister();
+  auto* drv = GetGDALDriverManager()->GetDriverByName("GTiff");
+  REQUIRE(drv);
+  const int nx = 60, ny = 30;  // 2 m cells over [0, 120] × [0, 60]
+  GDALDataset* ds = drv->Create((dir / "valley.tif").c_str(), nx, ny, 1, GDT_Float32, nullptr);
+  REQUIRE(ds);
+  double gt[6] = {0, 2, 0, 60, 0, -2};
+  ds->SetGeoTransform(gt);
+  std::vector<float> v(nx * ny);
+  for (int j = 0; j < ny; ++j)
+    for (int i = 0; i < nx; ++i) v[j * nx + i] = static_cast<float>(valley(1 + 2 * i, 59 - 2 * j));
+  CHECK(ds->GetRasterBand(1)->RasterIO(GF_Write, 0, 0, nx, ny, v.data(), nx, ny, GDT_Float32, 0, 0) == CE_None);
+  GDALClose(ds);
+  return dir;
+}
+
+std::string case_text(const std::string& fit) {
+  return R"(
+[case]
+name = "valley"
+dimension = 2
+[domain]
+x = [0.0, 120.0]
+y = [0.0, 60.0]
+[time]
+end = 1.0
+[[fluid]]
+x = [0.0, 120.0]
+y = [0.0, 60.0]
+spacing = 2.0
+lattice = "square"
+surface = 12.0
+)" + fit + R"(
+[bed]
+profile = "raster"
+file = "valley.tif"
+manning = 0.03
+)";
+}
+
+/// The largest |b_i + d_i − 12| after initialisation.
+double surface_error(const fs::path& dir, const std::string& fit) {
+  engine::system_registry reg;
+  systems::register_solver_systems(reg);
+  systems::simulation sim(systems::load_case_text(case_text(fit), (dir / "case.toml").string()),
+                          engine::backend_kind::serial, 1, reg);
+  sim.initialise();
+  auto& f = sim.world().set("fluid");
+  auto b = f.get<components::bed_elevation>();
+  auto d = f.get<components::depth>();
+  double e = 0;
+  for (std::size_t i = 0; i < f.size(); ++i) e = std::max(e, std::abs(static_cast<double>(b[i] + d[i]) - 12.0));
+  CHECK(f.size() > 200);
+  return e;
+}
+}  // namespace
+
+TEST_CASE("a reservoir over a steep raster valley starts flat within 1 cm") {
+  const auto dir = write_valley();
+  const double fitted = surface_error(dir, "");
+  const double unfitted = surface_error(dir, "fit_depth = false");
+  MESSAGE("largest surface error: fitted " << fitted << " m, unfitted " << unfitted << " m");
+  CHECK(fitted < 0.01);
+  CHECK(unfitted > 0.1);
+  fs::remove_all(dir);
+}
