@@ -40,6 +40,7 @@ add_library(swsph_systems STATIC
   setup/geometry/clipping.cpp
   setup/geometry/lattice.cpp
   setup/geometry/polygon.cpp
+  setup/geometry/segment_index.cpp
   setup/initial_particles.cpp
   solver/run_extension.cpp
   solver/simulation.cpp

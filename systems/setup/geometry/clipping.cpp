@@ -3,6 +3,8 @@
 
 #include "systems/setup/geometry/clipping.hpp"
 
+#include "systems/setup/geometry/segment_index.hpp"
+
 #include <algorithm>
 #include <cmath>
 
@@ -24,6 +26,10 @@ double distance_to_segment(point p, point a, point b) {
 std::vector<point> clip_points(const std::vector<point>& pts, const box& d, const std::vector<wall_polygon>& polygons,
                                const std::vector<wall_piece>& pieces, double margin, clip_counts& counts) {
   const bool any_tank = std::any_of(polygons.begin(), polygons.end(), [](const auto& w) { return w.fluid_inside; });
+  std::vector<segment> segs;
+  segs.reserve(pieces.size());
+  for (const auto& w : pieces) segs.push_back({w.a, w.b});
+  const segment_index near_walls(segs);  // only the pieces within `margin` of a point are measured
   std::vector<point> out;
   counts.generated += pts.size();
   for (const auto& p : pts) {
@@ -41,8 +47,9 @@ std::vector<point> clip_points(const std::vector<point>& pts, const box& d, cons
       ++counts.solid_side;
       continue;
     }
-    const bool near = std::any_of(pieces.begin(), pieces.end(),
-                                  [&](const auto& w) { return distance_to_segment(p, w.a, w.b) < margin; });
+    const auto candidates = near_walls.near({p.x - margin, p.x + margin, p.y - margin, p.y + margin});
+    const bool near = std::any_of(candidates.begin(), candidates.end(),
+                                  [&](std::size_t k) { return distance_to_segment(p, segs[k].a, segs[k].b) < margin; });
     if (near) {
       ++counts.near_wall;
       continue;

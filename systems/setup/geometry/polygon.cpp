@@ -3,6 +3,8 @@
 
 #include "systems/setup/geometry/polygon.hpp"
 
+#include "systems/setup/geometry/segment_index.hpp"
+
 #include <algorithm>
 // Boost 1.74's rescale policy trips GCC 12's -Wmaybe-uninitialized inside covered_by (a known false positive).
 #pragma GCC diagnostic push
@@ -30,6 +32,21 @@ bg_polygon to_boost(const std::vector<point>& v) {
   if (signed_area(v) < 0) std::reverse(p.outer().begin(), p.outer().end());
   return p;
 }
+
+/// The edges of a closed vertex list, edge k from vertex k to vertex k + 1 (the last back to the first).
+std::vector<segment> edges_of(const std::vector<point>& v) {
+  std::vector<segment> e;
+  e.reserve(v.size());
+  for (std::size_t k = 0; k < v.size(); ++k) e.push_back({v[k], v[(k + 1) % v.size()]});
+  return e;
+}
+
+box box_of(const segment& s) {
+  return {std::min(s.a.x, s.b.x), std::max(s.a.x, s.b.x), std::min(s.a.y, s.b.y), std::max(s.a.y, s.b.y)};
+}
+
+/// Twice the signed area of the triangle (a, b, p): > 0 when p is left of the line from a to b.
+double side(point a, point b, point p) { return (b.x - a.x) * (p.y - a.y) - (b.y - a.y) * (p.x - a.x); }
 
 std::string fmt(point p) {
   char buf[64];
@@ -59,17 +76,22 @@ std::optional<std::string> polygon_defect(const std::vector<point>& v) {
                         : "distinct consecutive points (point " + std::to_string(k + 2) + " repeats point " +
                               std::to_string(k + 1) + ")";
   }
-  // Boost.Geometry finds crossings and touching edges; name them from our own 1-based edge numbers.
-  std::vector<bg_segment> edges;
-  for (std::size_t k = 0; k < n; ++k)
-    edges.emplace_back(bg_point(v[k].x, v[k].y), bg_point(v[(k + 1) % n].x, v[(k + 1) % n].y));
+  // Boost.Geometry finds crossings and touching edges; name them from our own 1-based edge numbers. Only edges
+  // whose boxes meet (the segment index) are compared, in ascending order, so the first pair reported is the
+  // same as a full pairwise scan would find, in O(n log n) for a polygon of n vertices.
+  const auto es = edges_of(v);
+  const segment_index index(es);
+  const auto bg_seg = [&](std::size_t k) {
+    return bg_segment(bg_point(es[k].a.x, es[k].a.y), bg_point(es[k].b.x, es[k].b.y));
+  };
   for (std::size_t a = 0; a < n; ++a)
-    for (std::size_t b = a + 1; b < n; ++b) {
+    for (std::size_t b : index.near(box_of(es[a]))) {
+      if (b <= a) continue;
       const bool adjacent = b == a + 1 || (a == 0 && b == n - 1);
       std::vector<bg_point> at;
-      bg::intersection(edges[a], edges[b], at);
+      bg::intersection(bg_seg(a), bg_seg(b), at);
       // Adjacent edges share exactly their common vertex; any other contact (or overlap) is a defect.
-      const bool defect = adjacent ? at.size() > 1 : bg::intersects(edges[a], edges[b]);
+      const bool defect = adjacent ? at.size() > 1 : bg::intersects(bg_seg(a), bg_seg(b));
       if (defect) {
         const point where = at.empty() ? v[b] : point{bg::get<0>(at.front()), bg::get<1>(at.front())};
         return "a polygon that does not intersect itself (edges " + std::to_string(a + 1) + " and " +
@@ -82,12 +104,13 @@ std::optional<std::string> polygon_defect(const std::vector<point>& v) {
 }
 
 struct polygon::impl {
-  bg_polygon ring;  ///< counter-clockwise copy for Boost's predicates
+  bg_polygon ring;      ///< counter-clockwise copy for Boost's predicates
+  segment_index edges;  ///< the edges, for the inside test
 };
 
 polygon::polygon(std::vector<point> vertices) : vertices_(std::move(vertices)) {
   if (auto d = polygon_defect(vertices_)) throw std::invalid_argument(*d);
-  impl_ = std::make_shared<const impl>(impl{to_boost(vertices_)});
+  impl_ = std::make_shared<const impl>(impl{to_boost(vertices_), segment_index(edges_of(vertices_))});
   signed_area_ = geometry::signed_area(vertices_);
   bounds_ = {vertices_[0].x, vertices_[0].x, vertices_[0].y, vertices_[0].y};
   for (const auto& p : vertices_) {
@@ -100,7 +123,23 @@ polygon::polygon(std::vector<point> vertices) : vertices_(std::move(vertices)) {
 
 bool polygon::contains(point p) const {
   if (p.x <= bounds_.x_min || p.x >= bounds_.x_max || p.y <= bounds_.y_min || p.y >= bounds_.y_max) return false;
-  return bg::within(bg_point(p.x, p.y), impl_->ring);
+  // Winding number of the edges that can cross the ray from p towards +x (the index gives them in O(log n + k),
+  // not a walk over every edge): an upward edge with p on its left counts +1, a downward edge with p on its
+  // right −1 (half-open in y, so a ray through a vertex counts once). A point on an edge is not inside.
+  int winding = 0;
+  for (std::size_t k : impl_->edges.near({p.x, bounds_.x_max, p.y, p.y})) {
+    const auto& e = impl_->edges.segments()[k];
+    const double s = side(e.a, e.b, p);
+    if (s == 0 && p.x >= std::min(e.a.x, e.b.x) && p.x <= std::max(e.a.x, e.b.x) &&
+        p.y >= std::min(e.a.y, e.b.y) && p.y <= std::max(e.a.y, e.b.y))
+      return false;
+    if (e.a.y <= p.y) {
+      if (e.b.y > p.y && s > 0) ++winding;
+    } else if (e.b.y <= p.y && s < 0) {
+      --winding;
+    }
+  }
+  return winding != 0;
 }
 
 double polygon::distance_to_boundary(point p) const {
@@ -116,6 +155,12 @@ double polygon::distance_to_boundary(point p) const {
 
 bool polygon::covers(const polygon& other) const {
   return bg::covered_by(other.impl_->ring, impl_->ring);
+}
+
+double intersection_area(const polygon& a, const polygon& b) {
+  bg::model::multi_polygon<bg_polygon> common;
+  bg::intersection(a.impl_->ring, b.impl_->ring, common);
+  return bg::area(common);
 }
 
 bool circle::contains(point p) const { return std::hypot(p.x - centre.x, p.y - centre.y) < radius; }

@@ -49,12 +49,16 @@ class polygon {
   const box& bounds() const { return bounds_; }
 
  private:
+  friend double intersection_area(const polygon& a, const polygon& b);
   struct impl;
   std::shared_ptr<const impl> impl_;  ///< the Boost.Geometry ring (immutable, shared by copies)
   std::vector<point> vertices_;
   double signed_area_ = 0;
   box bounds_;
 };
+
+/// The area two polygons have in common (Boost.Geometry's intersection): 0 when they only touch.
+double intersection_area(const polygon& a, const polygon& b);
 
 /// Shoelace signed area of a vertex list (> 0 counter-clockwise).
 double signed_area(const std::vector<point>& vertices);

@@ -1,5 +1,6 @@
 // Proves clipping: points outside the domain, inside an obstacle polygon (either winding), outside every tank
-// polygon, and within the margin of a wall are dropped and counted by reason; the rest are kept in order.
+// polygon, and within the margin of a wall are dropped and counted by reason; the rest are kept in order; the
+// indexed margin test agrees with a scan of every wall piece.
 #include <doctest/doctest.h>
 
 #include <algorithm>
@@ -49,4 +50,28 @@ TEST_CASE("clipping: with tanks, points outside every tank are dropped; margins 
   CHECK(kept2.size() == 80);
   CHECK(m.describe().find("20 too close to a wall") != std::string::npos);
   CHECK(distance_to_segment({2, 3}, {0, 0}, {1, 0}) == doctest::Approx(std::hypot(1.0, 3.0)));
+}
+
+TEST_CASE("clipping: the wall margin found through the segment index equals a scan of every wall piece") {
+  // A wavy wall of 4000 short pieces across a 200 × 100 lattice: the indexed margin test must drop exactly the
+  // points a scan over every piece drops (checked on every point), and costs O(points · log pieces).
+  const lattice_rule rule{lattice_kind::square, 0.05, {0, 0}};
+  const box domain{0, 10, 0, 5};
+  const auto pts = rule.points(domain, [](point) { return true; });
+  std::vector<wall_piece> pieces;
+  const std::size_t n = 4000;
+  for (std::size_t k = 0; k < n; ++k) {
+    const double x0 = 10.0 * static_cast<double>(k) / n, x1 = 10.0 * static_cast<double>(k + 1) / n;
+    pieces.push_back({{x0, 2.5 + 0.3 * std::sin(x0 * 7)}, {x1, 2.5 + 0.3 * std::sin(x1 * 7)}});
+  }
+  const double margin = 0.0125;
+  clip_counts counts;
+  const auto kept = clip_points(pts, domain, {}, pieces, margin, counts);
+  std::size_t near = 0;
+  for (const auto& p : pts)
+    near += std::any_of(pieces.begin(), pieces.end(), [&](const auto& w) { return distance_to_segment(p, w.a, w.b) < margin; });
+  CHECK(counts.near_wall == near);
+  CHECK(near > 50);
+  CHECK(kept.size() == pts.size() - near - counts.outside_domain);
+  CHECK(counts.solid_side == 0);
 }

@@ -1,5 +1,6 @@
 // Proves the polygon primitives: strict inside test in both windings, signed area and winding, the defects a
-// case polygon is refused for (too few points, repeats, self-intersection), covering, and circles and arcs.
+// case polygon is refused for (too few points, repeats, self-intersection), covering, circles and arcs, and that
+// the indexed checks agree with Boost.Geometry's and scale to 2e5 vertices.
 #include <doctest/doctest.h>
 
 #include <algorithm>
@@ -7,6 +8,13 @@
 #include <cmath>
 #include <numbers>
 #include <stdexcept>
+
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#include <boost/geometry.hpp>
+#include <boost/geometry/geometries/point_xy.hpp>
+#include <boost/geometry/geometries/polygon.hpp>
+#pragma GCC diagnostic pop
 
 #include "systems/setup/geometry/polygon.hpp"
 
@@ -89,4 +97,69 @@ TEST_CASE("circle: strict inside test, inscribed polygon with bounded edges, arc
   CHECK(arc.front().x == doctest::Approx(12.0));
   CHECK(arc.back().y == doctest::Approx(-3.0));
   CHECK(arc.back().x == doctest::Approx(10.0));
+}
+
+namespace {
+// A star polygon of n vertices with radii alternating between 1 and 0.4 (non-convex), centred at (cx, cy).
+std::vector<point> star(std::size_t n, double cx, double cy) {
+  std::vector<point> v;
+  for (std::size_t k = 0; k < n; ++k) {
+    const double a = 2 * std::numbers::pi * static_cast<double>(k) / static_cast<double>(n);
+    const double r = k % 2 == 0 ? 1.0 : 0.4;
+    v.push_back({cx + r * std::cos(a), cy + r * std::sin(a)});
+  }
+  return v;
+}
+}  // namespace
+
+TEST_CASE("polygon: the indexed inside test agrees with Boost.Geometry's within on stars, edges and vertices") {
+  namespace bg = boost::geometry;
+  using bg_point = bg::model::d2::point_xy<double>;
+  for (const auto& v : {star(40, 0.3, -0.2), reversed(star(40, 0.3, -0.2)), l_shape, star(12, 1e6, 2e6)}) {
+    bg::model::polygon<bg_point, false, false> ring;  // counter-clockwise, open
+    for (const auto& q : signed_area(v) > 0 ? v : reversed(v)) ring.outer().emplace_back(q.x, q.y);
+    const polygon p(v);
+    const auto& b = p.bounds();
+    std::size_t inside = 0, disagree = 0;
+    // A lattice through the box (its lines pass through the L-shape's vertices and along its edges) ...
+    for (int i = -2; i <= 42; ++i)
+      for (int j = -2; j <= 42; ++j) {
+        const point q{b.x_min + (b.x_max - b.x_min) * i / 40.0, b.y_min + (b.y_max - b.y_min) * j / 40.0};
+        const bool want = bg::within(bg_point(q.x, q.y), ring);
+        inside += want;
+        disagree += p.contains(q) != want;
+      }
+    // ... and every vertex and edge midpoint (on the boundary: never inside).
+    for (std::size_t k = 0; k < v.size(); ++k) {
+      CHECK_FALSE(p.contains(v[k]));
+      const auto& w = v[(k + 1) % v.size()];
+      if (v[k].x == w.x || v[k].y == w.y) CHECK_FALSE(p.contains({0.5 * (v[k].x + w.x), 0.5 * (v[k].y + w.y)}));
+    }
+    CHECK(inside > 100);
+    CHECK(disagree == 0);
+  }
+}
+
+TEST_CASE("polygon: a 200 000-vertex outline is checked and tested in O(n log n), and a crossing near its end found") {
+  const std::size_t n = 200000;
+  std::vector<point> v;
+  for (std::size_t k = 0; k < n; ++k) {
+    const double a = 2 * std::numbers::pi * static_cast<double>(k) / static_cast<double>(n);
+    v.push_back({100 * std::cos(a), 100 * std::sin(a)});
+  }
+  CHECK_FALSE(polygon_defect(v));  // a pairwise scan would compare 2e10 edge pairs here
+  const polygon p(v);
+  std::size_t inside = 0;
+  for (int i = -110; i <= 110; ++i)
+    for (int j = -110; j <= 110; ++j) inside += p.contains({i + 0.5, j + 0.5});
+  // Unit cells' centres strictly inside a circle of radius 100: about π·100² (counted exactly below).
+  std::size_t want = 0;
+  for (int i = -110; i <= 110; ++i)
+    for (int j = -110; j <= 110; ++j) want += std::hypot(i + 0.5, j + 0.5) < 100 - 1e-3;
+  CHECK(inside == want);
+  // Swap two vertices near the end: edges n-3 and n-1 (1-based) now cross.
+  std::swap(v[n - 3], v[n - 2]);
+  const auto d = polygon_defect(v);
+  REQUIRE(d);
+  CHECK(d->find("edges " + std::to_string(n - 3) + " and " + std::to_string(n - 1)) != std::string::npos);
 }
