@@ -1,9 +1,10 @@
 /// \file duplicate_checks.cpp
-/// Repeated walls and open boundaries, overlapping fluid blocks (after every table is read). Each check sorts,
-/// so a case with 1e5 polyline segments costs milliseconds, not a pairwise comparison.
+/// Repeated walls and open boundaries, overlapping fluid regions of any shape (after every table is read). Each
+/// check sorts, so a case with 1e5 polyline segments or 1e4 regions costs milliseconds, not a pairwise comparison.
 
 #include <algorithm>
 #include <array>
+#include <cmath>
 #include <numeric>
 
 #include "systems/setup/case_reader/tables.hpp"
@@ -36,6 +37,31 @@ std::optional<std::pair<std::size_t, std::size_t>> first_repeat(const std::vecto
   return best;
 }
 std::string point(double x, double y) { return "(" + table_reader::fmt(x) + ", " + table_reader::fmt(y) + ")"; }
+
+/// A rectangle or polygon region as a polygon.
+geometry::polygon outline(const fluid_block& b) {
+  if (b.shape == "polygon") return geometry::polygon(b.polygon);
+  return geometry::polygon({{b.x_min, b.y_min}, {b.x_max, b.y_min}, {b.x_max, b.y_max}, {b.x_min, b.y_max}});
+}
+
+/// True when two 2-D regions whose boxes overlap share more than a sliver of area (1e-9 of the smaller, so blocks
+/// that only touch, up to rounding, pass). Circles: exact distance tests (a disc and a polygon overlap when the
+/// polygon holds the centre or its boundary passes closer to the centre than the radius).
+bool regions_overlap(const fluid_block& a, const fluid_block& b) {
+  constexpr double rel = 1e-9;
+  if (a.shape == "circle" && b.shape == "circle") {
+    const double d = std::hypot(a.circle.centre.x - b.circle.centre.x, a.circle.centre.y - b.circle.centre.y);
+    return d < (a.circle.radius + b.circle.radius) * (1 - rel);
+  }
+  if (a.shape == "circle" || b.shape == "circle") {
+    const auto& disc = a.shape == "circle" ? a.circle : b.circle;
+    const auto poly = outline(a.shape == "circle" ? b : a);
+    return poly.contains(disc.centre) || poly.distance_to_boundary(disc.centre) < disc.radius * (1 - rel);
+  }
+  const auto pa = outline(a), pb = outline(b);
+  const double smaller = std::min(std::abs(pa.signed_area()), std::abs(pb.signed_area()));
+  return geometry::intersection_area(pa, pb) > rel * smaller;
+}
 }  // namespace
 
 void check_duplicates(const std::string& path, const case_config& c) {
@@ -60,13 +86,12 @@ void check_duplicates(const std::string& path, const case_config& c) {
                         std::to_string(r->first) + "] (its buffer particles would be made twice)");
     }
   }
-  // Rectangular fluid regions: sorted by x_min, each is compared with the blocks that start before it ends
-  // along x. (Polygons and circles are compared by their shapes nowhere yet: only their boxes are known here.)
+  // Fluid regions: sorted by their boxes' x_min, each is compared with the regions whose boxes start before its
+  // box ends along x, and pairs whose boxes overlap are compared by their shapes (regions_overlap).
   const bool two_d = c.dimension == 2;
   const auto& f = c.fluid;
-  std::vector<std::size_t> order;
-  for (std::size_t k = 0; k < f.size(); ++k)
-    if (f[k].shape == "rectangle") order.push_back(k);
+  std::vector<std::size_t> order(f.size());
+  std::iota(order.begin(), order.end(), std::size_t(0));
   std::sort(order.begin(), order.end(), [&](auto a, auto b) { return f[a].x_min < f[b].x_min; });
   for (std::size_t k = 0; k < order.size(); ++k) {
     const auto& a = f[order[k]];
@@ -75,9 +100,11 @@ void check_duplicates(const std::string& path, const case_config& c) {
       const auto& b = f[order[j]];
       const double ey = 1e-9 * std::max(1.0, a.y_max - a.y_min);
       if (two_d && !(b.y_min < a.y_max - ey && a.y_min < b.y_max - ey)) continue;
+      if (two_d && !regions_overlap(a, b)) continue;
       const auto [first, second] = std::minmax(order[k], order[j]);
-      throw input_error(path + ": fluid[" + std::to_string(second) + "] overlaps fluid[" + std::to_string(first) +
-                        "]: particles would be doubled where they overlap; make the blocks only touch");
+      throw input_error(path + ": fluid[" + std::to_string(second) + "] (" + f[second].shape + ") overlaps fluid[" +
+                        std::to_string(first) + "] (" + f[first].shape +
+                        "): particles would be doubled where they overlap; make the regions only touch");
     }
   }
 }

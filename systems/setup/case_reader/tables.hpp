@@ -49,8 +49,8 @@ void read_plugins(table_reader& top, const toml::table& root, const std::string&
 /// exhaust memory, measured columns present).
 void check_consistency(const std::string& path, const case_config& c);
 /// Duplicates and overlaps: a wall segment that repeats another (either direction), an open boundary that
-/// repeats another, rectangular fluid regions that overlap (touching edges are fine). Each is an input_error naming both
-/// tables by the file's own index ([[wall]] 2, open_boundary[1], fluid[3]).
+/// repeats another, fluid regions (rectangles, polygons, circles) that overlap (touching is fine). Each is an
+/// input_error naming both tables by the file's own index ([[wall]] 2, open_boundary[1], fluid[3]).
 void check_duplicates(const std::string& path, const case_config& c);
 /// How a wall segment is named in messages: "[[wall]] T" or "[[wall]] T (polyline segment P)".
 std::string wall_name(const wall_segment& s);

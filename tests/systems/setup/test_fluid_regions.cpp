@@ -1,6 +1,7 @@
 // Proves the fluid regions and wall shapes of the case reader: polygon and circle regions on the lattice rule,
 // clipping against closed walls (a building in either winding, a tank worked out from the geometry), circle and
-// arc walls, the errors for bad geometry, and a radial dam break from a circle that stays radially symmetric.
+// arc walls, the errors for bad geometry, overlaps between regions of every shape, and a radial dam break from a
+// circle that stays radially symmetric.
 #include <doctest/doctest.h>
 
 #include <cmath>
@@ -155,6 +156,40 @@ TEST_CASE("bad geometry is an input error naming the file and key") {
                                                       "polyline = [[-0.0, 0.0], [1.5, 0.0], [1.5, 1.5], [0.0, 1.5]]\n"),
                                     "mem/case.toml", registry());
   CHECK(msg.find("mem/case.toml: fluid[0] holds no particle after clipping") != std::string::npos);
+}
+
+TEST_CASE("overlapping regions of any shape are an input error; regions that only touch are not") {
+  const auto rect = [](const std::string& x, const std::string& y) {
+    return "[[fluid]]\nx = " + x + "\ny = " + y + "\nspacing = 0.1\ndepth = 0.1\n";
+  };
+  const auto disc = [](const std::string& c, const std::string& r) {
+    return "[[fluid]]\ncentre = " + c + "\nradius = " + r + "\nspacing = 0.1\ndepth = 0.1\n";
+  };
+  const auto poly = [](const std::string& v) { return "[[fluid]]\npolygon = " + v + "\nspacing = 0.1\ndepth = 0.1\n"; };
+  const std::string triangle = "[[1.0, 0.0], [2.0, 0.0], [1.0, 1.0]]";  // its hypotenuse runs from (2, 0) to (1, 1)
+  // Touching: a shared edge, a shared hypotenuse, a tangent disc, discs touching each other, a disc in a notch.
+  CHECK_NOTHROW(load(rect("[0.0, 1.0]", "[0.0, 1.0]") + poly(triangle)));
+  CHECK_NOTHROW(load(poly(triangle) + poly("[[2.0, 0.0], [2.0, 1.0], [1.0, 1.0]]")));
+  CHECK_NOTHROW(load(rect("[0.0, 1.0]", "[0.0, 1.0]") + disc("[1.5, 0.5]", "0.5")));
+  CHECK_NOTHROW(load(disc("[1.0, 1.0]", "0.5") + disc("[2.0, 1.0]", "0.5")));
+  CHECK_NOTHROW(load(poly("[[0.0, 0.0], [2.0, 0.0], [2.0, 2.0], [1.0, 2.0], [1.0, 1.0], [0.0, 1.0]]") +
+                     disc("[0.5, 1.5]", "0.5")));  // the disc sits in the L's missing corner, tangent to both sides
+  // Overlapping: each pair of shapes, named by the file's own indices and shapes.
+  const auto overlap = [&](const std::string& tables) { return error_of(rect("[3.0, 4.0]", "[1.0, 2.0]") + tables); };
+  CHECK(overlap(rect("[0.0, 1.0]", "[0.0, 1.0]") + poly("[[0.9, 0.0], [2.0, 0.0], [1.0, 1.0]]"))
+            .find("mem/case.toml: fluid[2] (polygon) overlaps fluid[1] (rectangle): particles would be doubled") !=
+        std::string::npos);
+  CHECK(overlap(poly(triangle) + poly("[[1.9, 0.0], [2.0, 1.0], [1.0, 1.0]]"))
+            .find("fluid[2] (polygon) overlaps fluid[1] (polygon)") != std::string::npos);
+  CHECK(overlap(rect("[0.0, 1.0]", "[0.0, 1.0]") + disc("[1.45, 0.5]", "0.5"))
+            .find("fluid[2] (circle) overlaps fluid[1] (rectangle)") != std::string::npos);
+  CHECK(overlap(disc("[1.0, 1.0]", "0.5") + disc("[1.95, 1.0]", "0.5"))
+            .find("fluid[2] (circle) overlaps fluid[1] (circle)") != std::string::npos);
+  CHECK(overlap(disc("[1.0, 1.0]", "0.8") + poly("[[0.9, 0.9], [1.1, 0.9], [1.0, 1.1]]"))  // a polygon inside a disc
+            .find("fluid[2] (polygon) overlaps fluid[1] (circle)") != std::string::npos);
+  CHECK(overlap(poly("[[0.0, 0.0], [2.0, 0.0], [2.0, 2.0], [1.0, 2.0], [1.0, 1.0], [0.0, 1.0]]") +
+                disc("[0.55, 1.45]", "0.5"))
+            .find("fluid[2] (circle) overlaps fluid[1] (polygon)") != std::string::npos);
 }
 
 TEST_CASE("a radial dam break from a circle region stays radially symmetric") {
