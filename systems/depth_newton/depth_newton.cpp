@@ -10,6 +10,7 @@
 #include "components/particle.hpp"
 #include "components/shallow_water.hpp"
 #include "engine/neighbour_list.hpp"
+#include "engine/simd.hpp"
 #include "engine/step_context.hpp"
 #include "systems/boundaries/buffer_view.hpp"
 #include "systems/boundaries/virtual_images.hpp"
@@ -18,6 +19,7 @@
 namespace swsph::systems {
 
 using namespace components;
+namespace stdx = engine::stdx;
 
 void depth_newton::declare(engine::access& a) const {
   a.read<position_x>("fluid").read<position_y>("fluid").read<mass>("fluid").read<reference_mass>("fluid");
@@ -90,10 +92,16 @@ void depth_newton::run(engine::step_context& ctx) {
   for (int round = 0; iterate && round < 4; ++round) {
     const tally t = with_kernel(st.kernel, [&](auto kern) {
       const real kappa = decltype(kern)::support;
+      const engine::vreal lane([](auto l) { return static_cast<real>(l); });
       return engine::parallel_reduce(
           ctx.par(), n, tally{},
           [&](std::size_t i) {
             tally out;
+            using engine::vreal;
+            const vreal xi = x[i], yi = y[i];
+            const auto self = static_cast<std::uint32_t>(i);
+            const std::uint32_t end = ff.offset[i + 1];
+            const std::uint32_t* index = ff.index.data();
             real r_i = rho[i], h_i = law(i, r_i);
             const real hcap = st.h_cap_factor * h0[i];
             // At the cap h no longer follows ρ, so S does not depend on ρ and the exact Newton step for
@@ -107,16 +115,23 @@ void depth_newton::run(engine::step_context& ctx) {
             bool fixed_point = false;
             for (int k = 0; k <= st.newton_max_iterations; ++k) {
               const real reach2 = kappa * kappa * h_i * h_i;
-              real S = m[i] * kern.w(0, h_i, dim), alpha = 0;
-              for (auto j : ff.of(i)) {
-                const real dx = x[i] - x[j], dy = y[i] - y[j];
-                const real r2 = dx * dx + dy * dy;
-                if (r2 >= reach2) continue;
-                const real r = std::sqrt(r2);
-                const auto kv = kern.eval(r, h_i, dim);
-                S += m[j] * kv.w;
-                alpha -= m[j] * r * kv.dw;
+              // Fluid neighbours in lane-width blocks (engine/simd.hpp); the padding lanes are masked by
+              // their lane number (a coincident particle does count here, with W(0)).
+              const vreal ih = real(1) / h_i;
+              vreal vS = 0, valpha = 0;
+              for (std::uint32_t e = ff.offset[i]; e < end; e += static_cast<std::uint32_t>(engine::lanes)) {
+                const auto b = engine::block_at(index, e, end, self);
+                const vreal dx = xi - engine::gather(x, b), dy = yi - engine::gather(y, b);
+                const vreal r2 = dx * dx + dy * dy;
+                const auto in = r2 < reach2 && lane < static_cast<real>(b.used);
+                if (stdx::none_of(in)) continue;
+                const vreal r = sqrt(r2);
+                const auto kv = decltype(kern)::eval_inv(r, ih, dim);
+                const vreal mj = engine::gather(m, b);
+                stdx::where(in, vS) += mj * kv.f;
+                stdx::where(in, valpha) -= mj * r * kv.df;
               }
+              real S = m[i] * kern.w(0, h_i, dim) + stdx::reduce(vS), alpha = stdx::reduce(valpha);
               if (walls_) {
                 const image_source src{x[i], y[i], u[i], v[i], h_i, h0[i], mref[i]};
                 for_each_image(vv, *fv, i, src, image_factor, [&](const mirror_image& im) {

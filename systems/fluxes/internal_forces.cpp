@@ -9,6 +9,7 @@
 #include "components/particle.hpp"
 #include "components/shallow_water.hpp"
 #include "engine/neighbour_list.hpp"
+#include "engine/simd.hpp"
 #include "engine/step_context.hpp"
 #include "systems/boundaries/buffer_view.hpp"
 #include "systems/boundaries/virtual_images.hpp"
@@ -18,6 +19,7 @@
 namespace swsph::systems {
 
 using namespace components;
+namespace stdx = engine::stdx;
 
 void internal_forces::declare(engine::access& a) const {
   a.read<position_x>("fluid").read<position_y>("fluid").read<velocity_x>("fluid").read<velocity_y>("fluid");
@@ -59,48 +61,71 @@ void force_loop(engine::parallel& par, const fluid_view& f, const engine::neighb
   const real kappa = Kernel::support;
   const flux_constants k{st.gravity, st.water_density, st.epsilon * st.epsilon, st.viscosity_alpha};
   const real image_factor = 2 * st.h_over_dx;
+  const real kappa2 = kappa * kappa;
+  const std::uint32_t* index = ff.index.data();
   engine::parallel_for(par, f.x.size(), [&](std::size_t i) {
+    using engine::vreal;
+    using engine::select;
     const real hi = f.h[i], reach_i2 = kappa * kappa * hi * hi;
+    const real ih_i = real(1) / hi;
     const real pi_i = pcoef[i];
     const real ci = wave[i];
-    real axi = 0, ayi = 0, Di = 0;
-    for (auto j : ff.of(i)) {
-      const real dx = f.x[i] - f.x[j], dy = f.y[i] - f.y[j];
-      const real r2 = dx * dx + dy * dy;
-      const real hj = f.h[j];
-      const bool in_i = r2 < reach_i2, in_j = r2 < kappa * kappa * hj * hj;
-      if ((!in_i && !in_j) || r2 <= real(1e-18)) continue;
-      const real r = std::sqrt(r2);
-      const real dwi = in_i ? kern.dw(r, hi, dim) : real(0);
-      const real dwj = in_j ? kern.dw(r, hj, dim) : real(0);
-      pair_state s;
+    // Fluid neighbours, one lane-width block at a time (engine/simd.hpp): the padding lanes are i itself,
+    // which r² > 10⁻¹⁸ masks out like a coincident particle.
+    vreal vax = 0, vay = 0, vD = 0;
+    const vreal xi = f.x[i], yi = f.y[i], ui = f.u[i], vi = f.v[i], di = f.d[i];
+    const auto self = static_cast<std::uint32_t>(i);
+    const std::uint32_t end = ff.offset[i + 1];
+    for (std::uint32_t e = ff.offset[i]; e < end; e += static_cast<std::uint32_t>(engine::lanes)) {
+      const auto b = engine::block_at(index, e, end, self);
+      const vreal dx = xi - engine::gather(f.x, b), dy = yi - engine::gather(f.y, b);
+      const vreal r2 = dx * dx + dy * dy;
+      const vreal hj = engine::gather(f.h, b);
+      const auto in_i = r2 < reach_i2, in_j = r2 < kappa2 * hj * hj;
+      const auto pair = (in_i || in_j) && r2 > real(1e-18);
+      if (stdx::none_of(pair)) continue;
+      const vreal r = sqrt(r2);
+      const vreal dwi = select(in_i, Kernel::dw_inv(r, vreal(ih_i), dim), vreal(0));
+      const vreal dwj = select(in_j, Kernel::dw_inv(r, real(1) / hj, dim), vreal(0));
+      const vreal uj = engine::gather(f.u, b), vj = engine::gather(f.v, b), dj = engine::gather(f.d, b);
+      pair_state_t<vreal> s;
       s.r = r;
       s.ex = dx / r;
       s.ey = dy / r;
       if constexpr (Muscl) {
-        muscl(f.u[i], f.u[j], f.gux[i] * dx + f.guy[i] * dy, f.gux[j] * dx + f.guy[j] * dy, s.ulx, s.urx);
-        muscl(f.v[i], f.v[j], f.gvx[i] * dx + f.gvy[i] * dy, f.gvx[j] * dx + f.gvy[j] * dy, s.uly, s.ury);
-        muscl(f.d[i], f.d[j], f.gdx[i] * dx + f.gdy[i] * dy, f.gdx[j] * dx + f.gdy[j] * dy, s.dl, s.dr);
+        auto proj = [&](std::span<const real> gx, std::span<const real> gy, real gxi, real gyi, vreal& pi_, vreal& pj_) {
+          pi_ = gxi * dx + gyi * dy;
+          pj_ = engine::gather(gx, b) * dx + engine::gather(gy, b) * dy;
+        };
+        vreal p_i, p_j;
+        proj(f.gux, f.guy, f.gux[i], f.guy[i], p_i, p_j);
+        muscl(ui, uj, p_i, p_j, s.ulx, s.urx);
+        proj(f.gvx, f.gvy, f.gvx[i], f.gvy[i], p_i, p_j);
+        muscl(vi, vj, p_i, p_j, s.uly, s.ury);
+        proj(f.gdx, f.gdy, f.gdx[i], f.gdy[i], p_i, p_j);
+        muscl(di, dj, p_i, p_j, s.dl, s.dr);
       } else {
-        s.ulx = f.u[j];
-        s.uly = f.v[j];
-        s.urx = f.u[i];
-        s.ury = f.v[i];
-        s.dl = f.d[j];
-        s.dr = f.d[i];
+        s.ulx = uj;
+        s.uly = vj;
+        s.urx = ui;
+        s.ury = vi;
+        s.dl = dj;
+        s.dr = di;
       }
+      const vreal rho_j = engine::gather(f.rho, b), mj = engine::gather(f.m, b);
       s.rho_i = f.rho[i];
-      s.rho_j = f.rho[j];
+      s.rho_j = rho_j;
       s.p_i = pi_i;
-      s.p_j = pcoef[j];
-      s.c_bar = std::max(ci, wave[j]);
+      s.p_j = engine::gather(pcoef, b);
+      s.c_bar = engine::vmax(vreal(ci), engine::gather(wave, b));
       s.h_bar = real(0.5) * (hi + hj);
       const auto c = stab(s, k);
-      const real coef = f.m[j] * (c.ci * dwi + c.cj * dwj);
-      axi -= coef * s.ex;
-      ayi -= coef * s.ey;
-      Di += f.m[j] / f.rho[j] * ((f.u[i] - f.u[j]) * s.ex + (f.v[i] - f.v[j]) * s.ey) * dwi;
+      const vreal coef = mj * (c.ci * dwi + c.cj * dwj);
+      stdx::where(pair, vax) -= coef * s.ex;
+      stdx::where(pair, vay) -= coef * s.ey;
+      stdx::where(pair, vD) += mj / rho_j * ((ui - uj) * s.ex + (vi - vj) * s.ey) * dwi;
     }
+    real axi = stdx::reduce(vax), ayi = stdx::reduce(vay), Di = stdx::reduce(vD);
     // A one-way source (mirror image or buffer particle): kernel h_i for both halves, no reconstruction,
     // its own state as the left state (scheme.md §11.4, §11.5).
     auto one_way = [&](real dx, real dy, real ms, real us, real vs, real ds, real rhos, real ps, real cs, real hs) {

@@ -4,26 +4,33 @@
 /// the one generic pair loop of `internal_forces`, and the MUSCL/minmod reconstruction (scheme.md §10).
 /// Each evaluator turns a pair state into the two pressure-like coefficients P̃_i, P̃_j of
 ///   a_i −= m_j [P̃_i ∇_iW(x_ij, h_i) + P̃_j ∇_iW(x_ij, h_j)]
-/// (units of P/ρ²: m⁴ kg⁻¹ s⁻²), so the same loop serves every stabiliser.
+/// (units of P/ρ²: m⁴ kg⁻¹ s⁻²), so the same loop serves every stabiliser. Every evaluator is a template on
+/// the value type (real, or engine::vreal for the SIMD pair loop): branches are selects (engine/simd.hpp),
+/// and the scalar instantiation performs the operations of the plain scalar code, in its order.
 
 #include <algorithm>
 #include <cmath>
+#include <type_traits>
 
 #include "engine/real.hpp"
+#include "engine/simd.hpp"
 
 namespace swsph::systems {
 
-/// What an evaluator sees of a pair; "left" is j, "right" is i, e points from j to i.
-struct pair_state {
-  real r, ex, ey;        ///< distance and unit vector e_ij
-  real dl, dr;           ///< reconstructed depths (left = j, right = i)
-  real ulx, uly;         ///< reconstructed velocity of the left state
-  real urx, ury;         ///< reconstructed velocity of the right state
-  real rho_i, rho_j;     ///< area densities
-  real p_i, p_j;         ///< 1/(Ω ρ²) = d_m/(α ρ) of i and j
-  real c_bar;            ///< max(c_i + |u_i|, c_j + |u_j|)
-  real h_bar;            ///< (h_i + h_j)/2
+/// What an evaluator sees of a pair; "left" is j, "right" is i, e points from j to i (T: real or vreal).
+template <class T>
+struct pair_state_t {
+  T r, ex, ey;        ///< distance and unit vector e_ij
+  T dl, dr;           ///< reconstructed depths (left = j, right = i)
+  T ulx, uly;         ///< reconstructed velocity of the left state
+  T urx, ury;         ///< reconstructed velocity of the right state
+  T rho_i, rho_j;     ///< area densities
+  T p_i, p_j;         ///< 1/(Ω ρ²) = d_m/(α ρ) of i and j
+  T c_bar;            ///< max(c_i + |u_i|, c_j + |u_j|)
+  T h_bar;            ///< (h_i + h_j)/2
 };
+/// The scalar pair state.
+using pair_state = pair_state_t<real>;
 
 /// Constants every evaluator may need.
 struct flux_constants {
@@ -33,10 +40,13 @@ struct flux_constants {
   real av_alpha;  ///< Monaghan α_Π
 };
 
-/// Coefficients (P̃_i, P̃_j) of one pair.
-struct pair_coefficients {
-  real ci, cj;
+/// Coefficients (P̃_i, P̃_j) of one pair (or one lane-width block of pairs).
+template <class T>
+struct pair_coefficients_t {
+  T ci, cj;
 };
+/// The scalar coefficients.
+using pair_coefficients = pair_coefficients_t<real>;
 
 /// Two-shocks Riemann solver (Toro; seed eq. 8; scheme.md §11.3). Replaces both pressures by p* and carries
 /// no Π. Choices: one g for everything (the code uses 9.806 and ρ_w g = 9806 inside the solver, §21.2);
@@ -44,19 +54,24 @@ struct pair_coefficients {
 struct riemann_two_shocks {
   static constexpr const char* name = "riemann";
   /// p* = ½ ρ_w g d*² for the pair's reconstructed states.
-  static real star_pressure(real dl, real dr, real vl, real vr, const flux_constants& k) {
-    const real cl = std::sqrt(k.g * dl), cr = std::sqrt(k.g * dr);
-    const real c0 = real(0.5) * (cl + cr) + real(0.25) * (vl - vr);
-    if (!(c0 > 0) || !(dl > 0) || !(dr > 0)) return 0;
-    const real d0 = c0 * c0 / k.g;
-    const real gl = std::sqrt(k.g * (d0 + dl) / (2 * d0 * dl));
-    const real gr = std::sqrt(k.g * (d0 + dr) / (2 * d0 * dr));
-    const real ds = std::max(real(0), (gl * dl + gr * dr + vl - vr) / (gl + gr));
-    return real(0.5) * k.rho_w * k.g * ds * ds;
+  template <class T>
+  static T star_pressure(T dl, std::type_identity_t<T> dr, std::type_identity_t<T> vl, std::type_identity_t<T> vr,
+                         const flux_constants& k) {
+    using std::sqrt;
+    // A vacuum or dry state computes on (NaN, never used) and is replaced by 0 at the end.
+    const T cl = sqrt(k.g * dl), cr = sqrt(k.g * dr);
+    const T c0 = real(0.5) * (cl + cr) + real(0.25) * (vl - vr);
+    const auto wet = (c0 > T(0)) && (dl > T(0)) && (dr > T(0));
+    const T d0 = c0 * c0 / k.g;
+    const T gl = sqrt(k.g * (d0 + dl) / (real(2) * d0 * dl));
+    const T gr = sqrt(k.g * (d0 + dr) / (real(2) * d0 * dr));
+    const T ds = engine::vmax(T(0), (gl * dl + gr * dr + vl - vr) / (gl + gr));
+    return engine::select(wet, real(0.5) * k.rho_w * k.g * ds * ds, T(0));
   }
-  pair_coefficients operator()(const pair_state& s, const flux_constants& k) const {
-    const real vl = s.ulx * s.ex + s.uly * s.ey, vr = s.urx * s.ex + s.ury * s.ey;
-    const real ps = star_pressure(s.dl, s.dr, vl, vr, k);
+  template <class T>
+  pair_coefficients_t<T> operator()(const pair_state_t<T>& s, const flux_constants& k) const {
+    const T vl = s.ulx * s.ex + s.uly * s.ey, vr = s.urx * s.ex + s.ury * s.ey;
+    const T ps = star_pressure(s.dl, s.dr, vl, vr, k);
     return {ps * s.p_i, ps * s.p_j};
   }
 };
@@ -65,16 +80,19 @@ struct riemann_two_shocks {
 /// δ = x_ij·(u^R − u^L). Pressure part P/(Ωρ²) = g/(2ρ_w Ω).
 struct lax_friedrichs {
   static constexpr const char* name = "lax_friedrichs";
-  pair_coefficients operator()(const pair_state& s, const flux_constants& k) const {
-    const real delta = s.r * (s.ex * (s.urx - s.ulx) + s.ey * (s.ury - s.uly));
-    const real rho_bar = real(0.5) * (s.rho_i + s.rho_j);
-    const real pi = -s.c_bar * delta / (rho_bar * std::sqrt(s.r * s.r + k.eps2));
+  template <class T>
+  pair_coefficients_t<T> operator()(const pair_state_t<T>& s, const flux_constants& k) const {
+    using std::sqrt;
+    const T delta = s.r * (s.ex * (s.urx - s.ulx) + s.ey * (s.ury - s.uly));
+    const T rho_bar = real(0.5) * (s.rho_i + s.rho_j);
+    const T pi = -s.c_bar * delta / (rho_bar * sqrt(s.r * s.r + k.eps2));
     return pressure_plus(s, k, pi);
   }
   /// P/(Ωρ²) + Π/2 for both halves, with P = g ρ²/(2ρ_w) (so P_i p_i = g/(2ρ_w Ω_i)).
-  static pair_coefficients pressure_plus(const pair_state& s, const flux_constants& k, real pi) {
-    const real pi_i = k.g * s.rho_i * s.rho_i / (2 * k.rho_w) * s.p_i;
-    const real pj_j = k.g * s.rho_j * s.rho_j / (2 * k.rho_w) * s.p_j;
+  template <class T>
+  static pair_coefficients_t<T> pressure_plus(const pair_state_t<T>& s, const flux_constants& k, T pi) {
+    const T pi_i = k.g * s.rho_i * s.rho_i / (2 * k.rho_w) * s.p_i;
+    const T pj_j = k.g * s.rho_j * s.rho_j / (2 * k.rho_w) * s.p_j;
     return {pi_i + real(0.5) * pi, pj_j + real(0.5) * pi};
   }
 };
@@ -83,13 +101,11 @@ struct lax_friedrichs {
 /// μ = h̄ δ/(r² + ε²), Π = −α_Π c̄ μ / ρ̄; else Π = 0. No quadratic term.
 struct artificial_viscosity {
   static constexpr const char* name = "artificial_viscosity";
-  pair_coefficients operator()(const pair_state& s, const flux_constants& k) const {
-    const real delta = s.r * (s.ex * (s.urx - s.ulx) + s.ey * (s.ury - s.uly));
-    real pi = 0;
-    if (delta <= 0) {
-      const real mu = s.h_bar * delta / (s.r * s.r + k.eps2);
-      pi = -k.av_alpha * s.c_bar * mu / (real(0.5) * (s.rho_i + s.rho_j));
-    }
+  template <class T>
+  pair_coefficients_t<T> operator()(const pair_state_t<T>& s, const flux_constants& k) const {
+    const T delta = s.r * (s.ex * (s.urx - s.ulx) + s.ey * (s.ury - s.uly));
+    const T mu = s.h_bar * delta / (s.r * s.r + k.eps2);
+    const T pi = engine::select(delta <= T(0), -k.av_alpha * s.c_bar * mu / (real(0.5) * (s.rho_i + s.rho_j)), T(0));
     return lax_friedrichs::pressure_plus(s, k, pi);
   }
 };
@@ -98,8 +114,9 @@ struct artificial_viscosity {
 /// all; for custom pipelines that study what the stabilisers do).
 struct no_stabiliser {
   static constexpr const char* name = "none";
-  pair_coefficients operator()(const pair_state& s, const flux_constants& k) const {
-    return lax_friedrichs::pressure_plus(s, k, 0);
+  template <class T>
+  pair_coefficients_t<T> operator()(const pair_state_t<T>& s, const flux_constants& k) const {
+    return lax_friedrichs::pressure_plus(s, k, T(0));
   }
 };
 
@@ -110,13 +127,15 @@ inline real minmod(real r) { return std::max(real(0), std::min(real(1), r)); }
 /// φ^L = φ_j + ½ψ(r^L)Δ, φ^R = φ_i − ½ψ(r^R)Δ, r^L = (∇φ_j·x_ij)/Δ, r^R = (∇φ_i·x_ij)/Δ, ψ the minmod limiter.
 /// ψ(p/Δ)·Δ equals minmod(p, Δ) (0 for opposite signs, else the smaller in magnitude), so no division is
 /// needed; a jump below `tiny` (relative to the values, scheme.md §21.3) counts as smooth (ψ = 1).
-inline void muscl(real phi_i, real phi_j, real proj_i, real proj_j, real& left, real& right) {
-  const real jump = phi_i - phi_j;
-  const real tiny = real(1e-10) * (std::abs(phi_i) + std::abs(phi_j)) + real(1e-30);
-  auto limited = [&](real p) {
-    if (std::abs(jump) <= tiny) return jump;
-    if (p * jump <= 0) return real(0);
-    return std::abs(p) < std::abs(jump) ? p : jump;
+template <class T>
+inline void muscl(T phi_i, T phi_j, T proj_i, T proj_j, T& left, T& right) {
+  using std::abs;
+  const T jump = phi_i - phi_j;
+  const T tiny = real(1e-10) * (abs(phi_i) + abs(phi_j)) + real(1e-30);
+  const auto smooth = abs(jump) <= tiny;
+  auto limited = [&](T p) {
+    const T v = engine::select(p * jump <= T(0), T(0), engine::select(abs(p) < abs(jump), p, jump));
+    return engine::select(smooth, jump, v);
   };
   left = phi_j + real(0.5) * limited(proj_j);
   right = phi_i - real(0.5) * limited(proj_i);

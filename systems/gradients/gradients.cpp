@@ -9,6 +9,7 @@
 #include "components/particle.hpp"
 #include "components/shallow_water.hpp"
 #include "engine/neighbour_list.hpp"
+#include "engine/simd.hpp"
 #include "engine/step_context.hpp"
 #include "systems/boundaries/buffer_view.hpp"
 #include "systems/boundaries/virtual_images.hpp"
@@ -18,6 +19,7 @@
 namespace swsph::systems {
 
 using namespace components;
+namespace stdx = engine::stdx;
 
 void gradients::declare(engine::access& a) const {
   a.read<position_x>("fluid").read<position_y>("fluid").read<mass>("fluid").read<density>("fluid");
@@ -65,6 +67,7 @@ void gradients::run(engine::step_context& ctx) {
   const real rho_w = st.water_density;
   const int dim = st.dim;
   const real image_factor = 2 * st.h_over_dx;
+  const std::uint32_t* index = ff.index.data();
   with_kernel(st.kernel, [&](auto kern) {
     const real kappa = decltype(kern)::support;
     engine::parallel_for(ctx.par(), x.size(), [&](std::size_t i) {
@@ -91,7 +94,49 @@ void gradients::run(engine::step_context& ctx) {
         sv[0] += ddv * wx;
         sv[1] += ddv * wy;
       };
-      for (auto j : ff.of(i)) add(x[i] - x[j], y[i] - y[j], m[j], m[j] / rho[j], d[j], u[j], v[j]);
+      {
+        // Fluid neighbours in lane-width blocks (engine/simd.hpp); padding lanes are i itself (r = 0, masked).
+        using engine::vreal;
+        const vreal xi = x[i], yi = y[i], di = d[i], ui = u[i], vi = v[i], ih = real(1) / h[i];
+        vreal va = 0, m00 = 0, m01 = 0, m10 = 0, m11 = 0, sdx = 0, sdy = 0, sux = 0, suy = 0, svx = 0, svy = 0;
+        const auto self = static_cast<std::uint32_t>(i);
+        const std::uint32_t end = ff.offset[i + 1];
+        for (std::uint32_t e = ff.offset[i]; e < end; e += static_cast<std::uint32_t>(engine::lanes)) {
+          const auto b = engine::block_at(index, e, end, self);
+          const vreal dx = xi - engine::gather(x, b), dy = yi - engine::gather(y, b);
+          const vreal r2 = dx * dx + dy * dy;
+          const auto in = r2 < reach2 && r2 > real(1e-18);
+          if (stdx::none_of(in)) continue;
+          const vreal r = sqrt(r2);
+          const vreal dw = decltype(kern)::dw_inv(r, ih, dim);
+          const vreal mj = engine::gather(m, b), Vj = mj / engine::gather(rho, b);
+          stdx::where(in, va) -= mj * r * dw;
+          const vreal wx = dw * dx / r, wy = dw * dy / r;
+          stdx::where(in, m00) -= Vj * wx * dx;
+          stdx::where(in, m01) -= Vj * wx * dy;
+          stdx::where(in, m10) -= Vj * wy * dx;
+          stdx::where(in, m11) -= Vj * wy * dy;
+          const vreal ddd = Vj * (engine::gather(d, b) - di), ddu = Vj * (engine::gather(u, b) - ui),
+                      ddv = Vj * (engine::gather(v, b) - vi);
+          stdx::where(in, sdx) += ddd * wx;
+          stdx::where(in, sdy) += ddd * wy;
+          stdx::where(in, sux) += ddu * wx;
+          stdx::where(in, suy) += ddu * wy;
+          stdx::where(in, svx) += ddv * wx;
+          stdx::where(in, svy) += ddv * wy;
+        }
+        a = stdx::reduce(va);
+        M(0, 0) = stdx::reduce(m00);
+        M(0, 1) = stdx::reduce(m01);
+        M(1, 0) = stdx::reduce(m10);
+        M(1, 1) = stdx::reduce(m11);
+        sd[0] = stdx::reduce(sdx);
+        sd[1] = stdx::reduce(sdy);
+        su[0] = stdx::reduce(sux);
+        su[1] = stdx::reduce(suy);
+        sv[0] = stdx::reduce(svx);
+        sv[1] = stdx::reduce(svy);
+      }
       if (open_)
         for (auto o : bv.list->of(i))
           add(x[i] - bv.x[o], y[i] - bv.y[o], bv.m[o], bv.m[o] / (rho_w * bv.d[o]), bv.d[o], bv.u[o], bv.v[o]);

@@ -23,6 +23,7 @@
 #include <string_view>
 
 #include "engine/real.hpp"
+#include "engine/simd.hpp"
 
 namespace swsph::systems {
 
@@ -32,11 +33,15 @@ struct kernel_value {
   real dw;  ///< ∂W/∂r (r,h); ≤ 0 for the monotone kernels
 };
 
-/// The dimensionless shape f(q) and its derivative f'(q) (scheme.md §6.2, W = σ_d h^{-d} f(q)).
-struct shape_value {
-  real f;   ///< f(q)
-  real df;  ///< f'(q) = df/dq
+/// The dimensionless shape f(q) and its derivative f'(q) (scheme.md §6.2, W = σ_d h^{-d} f(q)), for a scalar
+/// or a vector (engine::vreal) q.
+template <class T>
+struct shape_value_t {
+  T f;   ///< f(q)
+  T df;  ///< f'(q) = df/dq
 };
+/// The scalar shape value.
+using shape_value = shape_value_t<real>;
 
 /// Shared W / ∂W/∂r / eval machinery for a kernel `K` of the form σ_d h^{-d} f(q) (scheme.md §6.2).
 /// `K` provides `sigma_1`, `sigma_2` and `static shape_value shape(real q, int dim)`.
@@ -81,6 +86,22 @@ struct radial_kernel {
     return eval<Dim>(r, h).dw;
   }
 
+  /// ∂W/∂r for a vector or scalar r (T = real or engine::vreal) with 1/h given: the same operations as dw(),
+  /// so a scalar call is bit-identical to it (SIMD neighbour passes, engine/simd.hpp).
+  template <class T>
+  static T dw_inv(T r, T ih, int dim) {
+    const T norm = dim == 1 ? K::sigma_1 * ih * ih : K::sigma_2 * ih * ih * ih;
+    return norm * K::shape(r * ih, dim).df;
+  }
+
+  /// W and ∂W/∂r for a vector or scalar r with 1/h given: the same operations as eval().
+  template <class T>
+  static shape_value_t<T> eval_inv(T r, T ih, int dim) {
+    const T norm = dim == 1 ? K::sigma_1 * ih : K::sigma_2 * ih * ih;
+    const shape_value_t<T> s = K::shape(r * ih, dim);
+    return {norm * s.f, norm * ih * s.df};
+  }
+
   /// Compile-time-dimension W and ∂W/∂r together (`Dim` = 1 or 2).
   template <int Dim>
   kernel_value eval(real r, real h) const {
@@ -95,8 +116,11 @@ struct radial_kernel {
 namespace detail {
 /// π in the build's real type.
 inline constexpr real pi = std::numbers::pi_v<real>;
-/// max(b − q, 0): the truncated-power building block of the B-splines.
-constexpr real tp(real b, real q) { return std::max(b - q, real(0)); }
+/// max(b − q, 0): the truncated-power building block of the B-splines (scalar or vector q).
+template <class T>
+constexpr T tp(real b, T q) {
+  return engine::vmax(T(b) - q, T(0));
+}
 }  // namespace detail
 
 /// Cubic B-spline (Monaghan & Lattanzio 1985), scheme.md §6.1: f = (2−q)³/6 − 4(1−q)³/6 (truncated powers),
@@ -108,9 +132,10 @@ struct cubic_spline : radial_kernel<cubic_spline> {
   static constexpr real sigma_2 = real(15) / (7 * detail::pi);  ///< σ_2
 
   /// f(q) and f'(q) of §6.1.
-  static constexpr shape_value shape(real q, int /*dim*/) {
-    const real a = detail::tp(2, q), b = detail::tp(1, q);
-    return {(a * a * a - 4 * b * b * b) * (real(1) / 6), -real(0.5) * a * a + 2 * b * b};
+  template <class T>
+  static constexpr shape_value_t<T> shape(T q, int /*dim*/) {
+    const T a = detail::tp(2, q), b = detail::tp(1, q);
+    return {(a * a * a - real(4) * b * b * b) * (real(1) / 6), -real(0.5) * a * a + real(2) * b * b};
   }
 };
 
@@ -123,8 +148,9 @@ struct quadratic : radial_kernel<quadratic> {
   static constexpr real sigma_2 = 2 / detail::pi;        ///< σ_2
 
   /// f(q) and f'(q) of §6.2.
-  static constexpr shape_value shape(real q, int /*dim*/) {
-    const real a = detail::tp(2, q);
+  template <class T>
+  static constexpr shape_value_t<T> shape(T q, int /*dim*/) {
+    const T a = detail::tp(2, q);
     return {real(3) / 16 * a * a, -real(3) / 8 * a};
   }
 };
@@ -138,10 +164,11 @@ struct quartic_spline : radial_kernel<quartic_spline> {
   static constexpr real sigma_2 = real(96) / (1199 * detail::pi);  ///< σ_2
 
   /// f(q) and f'(q) of §6.2.
-  static constexpr shape_value shape(real q, int /*dim*/) {
-    const real a = detail::tp(real(2.5), q), b = detail::tp(real(1.5), q), c = detail::tp(real(0.5), q);
-    const real a2 = a * a, b2 = b * b, c2 = c * c;
-    return {a2 * a2 - 5 * b2 * b2 + 10 * c2 * c2, -4 * a2 * a + 20 * b2 * b - 40 * c2 * c};
+  template <class T>
+  static constexpr shape_value_t<T> shape(T q, int /*dim*/) {
+    const T a = detail::tp(real(2.5), q), b = detail::tp(real(1.5), q), c = detail::tp(real(0.5), q);
+    const T a2 = a * a, b2 = b * b, c2 = c * c;
+    return {a2 * a2 - real(5) * b2 * b2 + real(10) * c2 * c2, real(-4) * a2 * a + real(20) * b2 * b - real(40) * c2 * c};
   }
 };
 
@@ -154,10 +181,11 @@ struct quintic_spline : radial_kernel<quintic_spline> {
   static constexpr real sigma_2 = real(7) / (478 * detail::pi);  ///< σ_2
 
   /// f(q) and f'(q) of §6.2.
-  static constexpr shape_value shape(real q, int /*dim*/) {
-    const real a = detail::tp(3, q), b = detail::tp(2, q), c = detail::tp(1, q);
-    const real a4 = a * a * a * a, b4 = b * b * b * b, c4 = c * c * c * c;
-    return {a4 * a - 6 * b4 * b + 15 * c4 * c, -5 * a4 + 30 * b4 - 75 * c4};
+  template <class T>
+  static constexpr shape_value_t<T> shape(T q, int /*dim*/) {
+    const T a = detail::tp(3, q), b = detail::tp(2, q), c = detail::tp(1, q);
+    const T a4 = a * a * a * a, b4 = b * b * b * b, c4 = c * c * c * c;
+    return {a4 * a - real(6) * b4 * b + real(15) * c4 * c, real(-5) * a4 + real(30) * b4 - real(75) * c4};
   }
 };
 
@@ -170,9 +198,11 @@ struct gaussian : radial_kernel<gaussian> {
   static constexpr real sigma_2 = std::numbers::inv_pi_v<real>;      ///< σ_2 = 1/π
 
   /// f(q) and f'(q) of §6.2, both 0 for q ≥ 3.
-  static shape_value shape(real q, int /*dim*/) {
-    const real e = q < support ? std::exp(-q * q) : real(0);
-    return {e, -2 * q * e};
+  template <class T>
+  static shape_value_t<T> shape(T q, int /*dim*/) {
+    using std::exp;
+    const T e = engine::select(q < T(support), exp(-q * q), T(0));
+    return {e, real(-2) * q * e};
   }
 };
 
@@ -185,10 +215,12 @@ struct super_gaussian : radial_kernel<super_gaussian> {
   static constexpr real sigma_2 = std::numbers::inv_pi_v<real>;      ///< σ_2 = 1/π
 
   /// f(q) and f'(q) = −2q e^{−q²}(d/2 + 2 − q²) of §6.2, both 0 for q ≥ 3; depends on `dim`.
-  static shape_value shape(real q, int dim) {
-    const real e = q < support ? std::exp(-q * q) : real(0);
-    const real c = real(0.5) * real(dim) + 1 - q * q;
-    return {c * e, -2 * q * e * (c + 1)};
+  template <class T>
+  static shape_value_t<T> shape(T q, int dim) {
+    using std::exp;
+    const T e = engine::select(q < T(support), exp(-q * q), T(0));
+    const T c = real(0.5) * real(dim) + real(1) - q * q;
+    return {c * e, real(-2) * q * e * (c + real(1))};
   }
 };
 
@@ -201,9 +233,10 @@ struct bell : radial_kernel<bell> {
   static constexpr real sigma_2 = 5 / detail::pi;   ///< σ_2
 
   /// f(q) and f'(q) = −12q(1−q)² of §6.2.
-  static constexpr shape_value shape(real q, int /*dim*/) {
-    const real a = detail::tp(1, q);
-    return {(1 + 3 * q) * a * a * a, -12 * q * a * a};
+  template <class T>
+  static constexpr shape_value_t<T> shape(T q, int /*dim*/) {
+    const T a = detail::tp(1, q);
+    return {(real(1) + real(3) * q) * a * a * a, real(-12) * q * a * a};
   }
 };
 

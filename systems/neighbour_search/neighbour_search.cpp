@@ -4,10 +4,12 @@
 #include "systems/neighbour_search/neighbour_search.hpp"
 
 #include <algorithm>
+#include <limits>
 
 #include "components/neighbours.hpp"
 #include "components/particle.hpp"
 #include "components/shallow_water.hpp"
+#include "engine/simd.hpp"
 #include "engine/step_context.hpp"
 
 namespace swsph::systems {
@@ -71,25 +73,83 @@ void neighbour_builder::build(engine::parallel& par, const point_cloud& src, con
       big_y_[k] = tgt.y[big_[k]];
     }
     if (!big_.empty()) big_grid_.build(big_x_, big_y_, support * ht_max, par, what);
+    // Target coordinates (and scaled h) in cell order, padded by one vector of far points, so a row of
+    // cells is one contiguous run the candidate test reads a vector at a time.
+    const auto order = grid_.order();
+    const std::size_t nt = order.size(), pad = engine::lanes;
+    gx_.resize(nt + pad);
+    gy_.resize(nt + pad);
+    gh_.resize(uses_tgt_h ? nt + pad : 0);
+    par.for_range(nt, 4096, [&](std::size_t a, std::size_t e) {
+      for (std::size_t k = a; k < e; ++k) {
+        gx_[k] = tgt.x[order[k]];
+        gy_[k] = tgt.y[order[k]];
+        if (uses_tgt_h) gh_[k] = skin_tgt * tgt.h[order[k]];
+      }
+    });
+    const real far = std::numeric_limits<real>::infinity();
+    std::fill(gx_.begin() + static_cast<std::ptrdiff_t>(nt), gx_.end(), far);
+    std::fill(gy_.begin() + static_cast<std::ptrdiff_t>(nt), gy_.end(), far);
+    if (uses_tgt_h) std::fill(gh_.begin() + static_cast<std::ptrdiff_t>(nt), gh_.end(), real(0));
   }
 
   const std::size_t nblocks = (n + search_block - 1) / search_block;
   if (blocks_.size() < nblocks) blocks_.resize(nblocks);
+  if (block_used_.size() < nblocks) block_used_.resize(nblocks);
+  const auto order = grid_.order();
+  const auto start = grid_.cell_start();
+  const long ny = grid_.ny();
   out.offset.resize(n + 1);
   out.offset[0] = 0;
   const real s2 = support * support;
   const auto keys = grid_.keys();
   const long nx = grid_.nx();
+  using engine::vreal;
+  const vreal lane([](auto l) { return static_cast<real>(l); });
   par.for_range(nblocks, 1, [&](std::size_t b0, std::size_t b1) {
     for (std::size_t b = b0; b < b1; ++b) {
       auto& buf = blocks_[b];
-      buf.clear();
+      std::size_t used = 0;
       const std::size_t last = std::min(n, (b + 1) * search_block);
       for (std::size_t i = b * search_block; i < last; ++i) {
         const real xi = src.x[i], yi = src.y[i];
         const real hi = uses_src_h ? skin_src * src.h[i] : real(0);
         const long R = uses_src_h ? std::max(1L, static_cast<long>(std::ceil(support * hi / c))) : 1L;
         std::uint32_t count = 0;
+        // The stencil's rows of cells, a vector of candidates at a time: the hits are appended without a
+        // branch (each candidate is written, the count advances by its hit), in the grid's order.
+        const auto [cx, cy] = grid_.cell_of(xi, yi);
+        const long xa = std::max(0L, cx - R), xb = std::min<long>(nx - 1, cx + R);
+        const long ya = std::max(0L, cy - R), yb = std::min<long>(ny - 1, cy + R);
+        const vreal vxi = xi, vyi = yi, vhi = hi;
+        for (long row = ya; !order.empty() && xa <= xb && row <= yb; ++row) {
+          const std::uint32_t kb = start[static_cast<std::size_t>(row * nx + xa)];
+          const std::uint32_t ke = start[static_cast<std::size_t>(row * nx + xb + 1)];
+          if (buf.size() < used + (ke - kb)) buf.resize(std::max<std::size_t>(2 * buf.size(), used + (ke - kb) + 1024));
+          for (std::uint32_t k = kb; k < ke; k += static_cast<std::uint32_t>(engine::lanes)) {
+            vreal gx, gy;
+            gx.copy_from(gx_.data() + k, engine::stdx::element_aligned);
+            gy.copy_from(gy_.data() + k, engine::stdx::element_aligned);
+            const vreal dx = vxi - gx, dy = vyi - gy;
+            const vreal r2 = dx * dx + dy * dy;
+            vreal h = vhi;
+            if (crit != search_criterion::source_h) {
+              vreal gh;
+              gh.copy_from(gh_.data() + k, engine::stdx::element_aligned);
+              h = crit == search_criterion::symmetric ? engine::vmax(vhi, gh) : gh;
+            }
+            const auto hit = r2 < s2 * h * h && lane < static_cast<real>(ke - k);
+            if (engine::stdx::none_of(hit)) continue;
+            const std::uint32_t nl = std::min<std::uint32_t>(static_cast<std::uint32_t>(engine::lanes), ke - k);
+            for (std::uint32_t l = 0; l < nl; ++l) {
+              const std::uint32_t j = order[k + l];
+              buf[used] = j;
+              const bool take = hit[l] && !(same_set && j == i);
+              used += take;
+              count += take;
+            }
+          }
+        }
         auto test = [&](std::uint32_t j) {
           if (same_set && j == i) return;
           const real dx = xi - tgt.x[j], dy = yi - tgt.y[j];
@@ -101,11 +161,11 @@ void neighbour_builder::build(engine::parallel& par, const point_cloud& src, con
             default: h = skin_tgt * tgt.h[j]; break;
           }
           if (r2 < s2 * h * h) {
-            buf.push_back(j);
+            if (buf.size() <= used) buf.resize(2 * buf.size() + 1024);
+            buf[used++] = j;
             ++count;
           }
         };
-        grid_.for_each_candidate(xi, yi, R, test);
         if (!big_.empty()) {
           // Big targets outside the stencil just searched (those inside were tested above).
           const auto [cx, cy] = grid_.cell_of(xi, yi);
@@ -119,16 +179,19 @@ void neighbour_builder::build(engine::parallel& par, const point_cloud& src, con
         }
         // Lists against a static set are put in index order: their candidate order depends on the cached
         // grid (history), and a restarted run must sum in the same order as an uninterrupted one.
-        if (static_target_epoch) std::sort(buf.end() - count, buf.end());
+        if (static_target_epoch)
+          std::sort(buf.begin() + static_cast<std::ptrdiff_t>(used - count), buf.begin() + static_cast<std::ptrdiff_t>(used));
         out.offset[i + 1] = count;
       }
+      block_used_[b] = used;
     }
   });
   for (std::size_t i = 0; i < n; ++i) out.offset[i + 1] += out.offset[i];
   out.index.resize(out.offset[n]);
   par.for_range(nblocks, 1, [&](std::size_t b0, std::size_t b1) {
     for (std::size_t b = b0; b < b1; ++b)
-      std::copy(blocks_[b].begin(), blocks_[b].end(), out.index.begin() + out.offset[b * search_block]);
+      std::copy(blocks_[b].begin(), blocks_[b].begin() + static_cast<std::ptrdiff_t>(block_used_[b]),
+                out.index.begin() + out.offset[b * search_block]);
   });
 }
 

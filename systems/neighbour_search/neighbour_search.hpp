@@ -56,7 +56,9 @@ class neighbour_builder {
   engine::cell_grid big_grid_;
   std::vector<std::uint32_t> big_;
   std::vector<real> big_x_, big_y_, scratch_;
+  std::vector<real> gx_, gy_, gh_;  // target x, y and scaled h in the grid's order, padded by one vector
   std::vector<std::vector<std::uint32_t>> blocks_;
+  std::vector<std::size_t> block_used_;
   bool cached_ = false;
   std::uint64_t cached_epoch_ = 0;
   real cached_cell_ = 0;

@@ -3,17 +3,19 @@
 // settings' and that `none` is the bare pressure term, that the two-shocks solver gives p* = P for equal states at rest and
 // p* > P for approaching ones (Appendix A.7), and that still water next to a straight wall of mirror images
 // (§15) has a first-row depth within 1 % of the interior and a nearly balanced first-row force (Appendix A.4),
-// under every backend.
+// under every backend, and that the vector (SIMD) evaluators equal the scalar ones lane by lane.
 #include <doctest/doctest.h>
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <random>
 #include <string>
 #include <vector>
 
 #include "systems/depth_newton/depth_newton.hpp"
 #include "systems/fluxes/internal_forces.hpp"
+#include "engine/simd.hpp"
 #include "systems/fluxes/stabilisers.hpp"
 #include "systems/gradients/gradients.hpp"
 #include "solver_test_world.hpp"
@@ -195,6 +197,67 @@ TEST_CASE("two-shocks Riemann solver: equal states at rest give p* = P, approach
   // Vacuum (strong rarefaction) and dry states give 0, not a division by zero.
   CHECK(systems::riemann_two_shocks::star_pressure(real(0.1), real(0.1), real(-10), real(10), k) == 0);
   CHECK(systems::riemann_two_shocks::star_pressure(real(0), real(1), 0, 0, k) == 0);
+}
+
+TEST_CASE("the vector stabilisers and MUSCL reconstruction equal the scalar ones lane by lane") {
+  // Random pair states (wet, dry and vacuum lanes mixed) through the SIMD pair loop's evaluators, against the
+  // scalar ones, to 8 ulp of the magnitudes involved (a vector FMA may round once where scalar code rounds twice).
+  using engine::vreal;
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> dep(-0.02, 0.3), vel(-2, 2), unit(-1, 1), pos(0.5, 3);
+  const systems::flux_constants k{real(9.81), real(1000), real(1e-6), real(1)};
+  for (int trial = 0; trial < 20; ++trial) {
+    systems::pair_state_t<vreal> v;
+    std::vector<systems::pair_state> s(engine::lanes);
+    std::vector<real> phi_i(engine::lanes), phi_j(engine::lanes), pr_i(engine::lanes), pr_j(engine::lanes);
+    for (std::size_t l = 0; l < engine::lanes; ++l) {
+      auto& q = s[l];
+      q.r = real(pos(rng) * 0.01);
+      const double a = unit(rng) * 3.14159;
+      q.ex = real(std::cos(a));
+      q.ey = real(std::sin(a));
+      q.dl = real(std::max(0.0, dep(rng)));
+      q.dr = real(std::max(0.0, dep(rng)));
+      q.ulx = real(vel(rng)), q.uly = real(vel(rng)), q.urx = real(vel(rng)), q.ury = real(vel(rng));
+      q.rho_i = real(pos(rng) * 100), q.rho_j = real(pos(rng) * 100);
+      q.p_i = real(pos(rng) * 1e-4), q.p_j = real(pos(rng) * 1e-4);
+      q.c_bar = real(pos(rng)), q.h_bar = real(pos(rng) * 0.01);
+      phi_i[l] = real(vel(rng)), phi_j[l] = l % 3 == 0 ? phi_i[l] : real(vel(rng));
+      pr_i[l] = real(vel(rng)), pr_j[l] = real(vel(rng));
+    }
+    auto lanes_of = [&](auto member) { return vreal([&](auto l) { return s[l].*member; }); };
+    using ps = systems::pair_state;
+    v.r = lanes_of(&ps::r), v.ex = lanes_of(&ps::ex), v.ey = lanes_of(&ps::ey), v.dl = lanes_of(&ps::dl);
+    v.dr = lanes_of(&ps::dr), v.ulx = lanes_of(&ps::ulx), v.uly = lanes_of(&ps::uly), v.urx = lanes_of(&ps::urx);
+    v.ury = lanes_of(&ps::ury), v.rho_i = lanes_of(&ps::rho_i), v.rho_j = lanes_of(&ps::rho_j);
+    v.p_i = lanes_of(&ps::p_i), v.p_j = lanes_of(&ps::p_j), v.c_bar = lanes_of(&ps::c_bar), v.h_bar = lanes_of(&ps::h_bar);
+    auto near = [](double a, double b, double scale) {
+      return std::abs(a - b) <= 8 * std::numeric_limits<real>::epsilon() * (std::abs(scale) + 1e-300);
+    };
+    auto compare = [&](auto stab) {
+      const auto cv = stab(v, k);
+      for (std::size_t l = 0; l < engine::lanes; ++l) {
+        const auto c = stab(s[l], k);
+        const double scale = std::abs(double(c.ci)) + std::abs(double(c.cj)) + 1e-12;
+        CHECK(near(cv.ci[l], c.ci, scale));
+        CHECK(near(cv.cj[l], c.cj, scale));
+      }
+    };
+    compare(systems::riemann_two_shocks{});
+    compare(systems::lax_friedrichs{});
+    compare(systems::artificial_viscosity{});
+    compare(systems::no_stabiliser{});
+    const vreal vi([&](auto l) { return phi_i[l]; }), vj([&](auto l) { return phi_j[l]; });
+    const vreal qi([&](auto l) { return pr_i[l]; }), qj([&](auto l) { return pr_j[l]; });
+    vreal left, right;
+    systems::muscl(vi, vj, qi, qj, left, right);
+    for (std::size_t l = 0; l < engine::lanes; ++l) {
+      real sl, sr;
+      systems::muscl(phi_i[l], phi_j[l], pr_i[l], pr_j[l], sl, sr);
+      CHECK(real(left[l]) == sl);
+      CHECK(real(right[l]) == sr);
+    }
+  }
 }
 
 TEST_CASE("still water next to a straight wall: first-row depth and force balance") {

@@ -4,6 +4,7 @@
 #include <doctest/doctest.h>
 
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <stdexcept>
 #include <string>
@@ -278,4 +279,29 @@ TEST_CASE("unknown kernel name throws, listing the valid names") {
       CHECK(message.find(kernel_name(k)) != std::string::npos);
     }
   }
+}
+
+TEST_CASE("the vector evaluation of every kernel equals the scalar one lane by lane") {
+  // W and ∂W/∂r of eval_inv on engine::vreal against eval/dw on real, to 4 ulp (a vector FMA may round once
+  // where the scalar code rounds twice), for r across and beyond the support, in 1-D and 2-D.
+  using engine::vreal;
+  for (auto kind : all_kernel_kinds)
+    with_kernel(kind, [&](auto kern) {
+      using K = decltype(kern);
+      CAPTURE(K::name);
+      for (int dim : {1, 2}) {
+        const real h = real(0.37);
+        const vreal r([&](auto l) { return real(0.13) * h * static_cast<real>(l) * real(3.1); });
+        const auto v = K::eval_inv(r, vreal(real(1) / h), dim);
+        const vreal dw = K::dw_inv(r, vreal(real(1) / h), dim);
+        for (std::size_t l = 0; l < engine::lanes; ++l) {
+          const auto s = kern.eval(real(r[l]), h, dim);
+          const double scale = std::abs(double(s.w)) + std::abs(double(s.dw)) + 1e-300;
+          const double ulp4 = 4 * std::numeric_limits<real>::epsilon() * scale;
+          CHECK(std::abs(double(v.f[l]) - double(s.w)) <= ulp4);
+          CHECK(std::abs(double(v.df[l]) - double(s.dw)) <= ulp4);
+          CHECK(std::abs(double(dw[l]) - double(kern.dw(real(r[l]), h, dim))) <= ulp4);
+        }
+      }
+    });
 }

@@ -1,0 +1,73 @@
+#pragma once
+/// \file simd.hpp
+/// SIMD through a library: the C++ Parallelism TS 2 (`<experimental/simd>`, shipped with libstdc++), no
+/// intrinsics. `vreal` is the widest vector of `real` the build targets (8 doubles with AVX-512, 4 with AVX2;
+/// the build uses -march=native unless SWSPH_NATIVE is off). The helpers below have a scalar and a vector
+/// overload with the same meaning, so an evaluator written once as a template serves both: `select(m, a, b)`
+/// (a where m holds, else b; no branch), `vmax`/`vmin`, and `sqrt`/`abs`/`exp` found by ADL (std:: for real,
+/// the TS's for vreal). A scalar evaluation through these templates performs the same operations, in the
+/// same order, as the plain scalar code, so its results are bit-identical to it.
+///
+/// Neighbour passes gather each particle's neighbours into lane-width blocks (`gather`), with the padding
+/// lanes pointing at the particle itself (a self pair, r = 0, which every pass masks out), compute with
+/// masks instead of branches and fold each particle's vector sums with `reduce`: the result depends on the
+/// list order and the lane count only, never on the backend or the thread count.
+
+#include <experimental/simd>
+
+#include <algorithm>
+#include <cmath>
+#include <cstddef>
+#include <cstdint>
+#include <span>
+
+#include "engine/real.hpp"
+
+namespace swsph::engine {
+
+namespace stdx = std::experimental;
+
+/// The native vector of `real`.
+using vreal = stdx::native_simd<real>;
+/// Its mask.
+using vmask = vreal::mask_type;
+/// Lanes per vector.
+inline constexpr std::size_t lanes = vreal::size();
+
+/// a where m, else b (scalar).
+constexpr real select(bool m, real a, real b) { return m ? a : b; }
+/// a where m, else b (lane by lane).
+inline vreal select(const vmask& m, const vreal& a, vreal b) {
+  stdx::where(m, b) = a;
+  return b;
+}
+/// std::max(a, b) (scalar).
+constexpr real vmax(real a, real b) { return std::max(a, b); }
+/// Lane-wise maximum.
+inline vreal vmax(const vreal& a, const vreal& b) { return stdx::max(a, b); }
+/// std::min(a, b) (scalar).
+constexpr real vmin(real a, real b) { return std::min(a, b); }
+/// Lane-wise minimum.
+inline vreal vmin(const vreal& a, const vreal& b) { return stdx::min(a, b); }
+
+/// The row indices of one lane-width block of a CSR list: entries k .. k + lanes of `index` up to `end`; the
+/// lanes past `end` repeat `self` (the source particle, masked out by the caller through r = 0).
+struct lane_block {
+  std::uint32_t row[lanes];  ///< target rows, one per lane
+  std::uint32_t used;        ///< lanes holding real entries
+};
+
+/// Fills a block from index[k .. min(k + lanes, end)).
+inline lane_block block_at(const std::uint32_t* index, std::uint32_t k, std::uint32_t end, std::uint32_t self) {
+  lane_block b;
+  b.used = std::min<std::uint32_t>(static_cast<std::uint32_t>(lanes), end - k);
+  for (std::uint32_t l = 0; l < lanes; ++l) b.row[l] = l < b.used ? index[k + l] : self;
+  return b;
+}
+
+/// column[row[l]] in lane l.
+inline vreal gather(std::span<const real> column, const lane_block& b) {
+  return vreal([&](auto l) { return column[b.row[l]]; });
+}
+
+}  // namespace swsph::engine
