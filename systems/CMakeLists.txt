@@ -21,6 +21,7 @@ add_library(swsph_systems STATIC
   output/atomic_file.cpp
   output/column_access.cpp
   output/field_output.cpp
+  output/flood_maps.cpp
   output/output_frames.cpp
   output/particle_csv.cpp
   output/raster_output.cpp
@@ -55,8 +56,11 @@ add_library(swsph_systems STATIC
   validation/case_metrics.cpp)
 target_link_libraries(swsph_systems PUBLIC swsph_engine Eigen3::Eigen tomlplusplus::tomlplusplus spdlog::spdlog
   nlohmann_json::nlohmann_json)
-target_link_libraries(swsph_systems PRIVATE Boost::headers swsph_setup_gdal)
+target_link_libraries(swsph_systems PRIVATE Boost::headers swsph_setup_gdal swsph_output_gdal)
 # The only code that includes GDAL: raster reading of the set-up (its headers are GDAL-free).
 add_library(swsph_setup_gdal STATIC setup/raster/raster_grid.cpp setup/raster/valid_area.cpp)
 target_link_libraries(swsph_setup_gdal PUBLIC swsph_options PRIVATE GDAL::GDAL)
+# The only output code that includes GDAL: GeoTIFF / ESRI ASCII flood maps (its header is GDAL-free).
+add_library(swsph_output_gdal STATIC output/geotiff.cpp)
+target_link_libraries(swsph_output_gdal PUBLIC swsph_options PRIVATE GDAL::GDAL)
 add_subdirectory(plugins)

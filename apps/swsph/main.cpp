@@ -24,6 +24,7 @@
 #include <thread>
 
 #include "apps/swsph/case_benchmark.hpp"
+#include "apps/swsph/case_prepare.hpp"
 #include "apps/swsph/search_benchmark.hpp"
 #include "components/neighbours.hpp"
 #include "components/particle.hpp"
@@ -246,6 +247,7 @@ int cmd_run(run_options ro, const common_options& o) {
     const auto& c = sim.world().clock();
     progress.after_step(c.time, c.dt, c.step, sim.fluid_count());
     metrics.after_step(sim);
+    fields.after_step(sim);
   });
   auto end_progress = [&](int status) {
     const auto& c = sim.world().clock();
@@ -411,6 +413,13 @@ int main(int argc, char** argv) {
   run->add_option("--set", ro.sets, "override a case key: table.key=value (repeatable)");
   run->add_option("--trace", ro.trace, "write a Chrome-trace JSON of every system call");
 
+  auto* prep = app.add_subcommand("prepare", "build a case's particles, walls and bed without running; report them");
+  apps::case_prepare_options po;
+  prep->add_option("case", po.case_path, "path to case.toml")->required();
+  prep->add_option("--out", po.out_dir, "output directory (default out/<case name>/prepare)");
+  prep->add_option("--set", po.overrides, "override a case key (repeatable)");
+  prep->add_option("--threads", po.threads, "worker threads (default: all hardware threads)");
+
   auto* info = app.add_subcommand("info", "build options, backends, registered systems, DOT graph");
   std::string info_case;
   info->add_option("--case", info_case, "describe the pipeline of this case");
@@ -453,6 +462,7 @@ int main(int argc, char** argv) {
       throw engine::input_error("--threads must be at least 1, got " + std::to_string(o.threads));
     if (*run) return cmd_run(ro, o);
     if (*info) return cmd_info(info_case);
+    if (*prep) return apps::run_case_prepare(po);
     if (*cbench) {
       cb.threads = parse_threads(cb_threads);
       cb.backends.clear();

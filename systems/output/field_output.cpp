@@ -51,6 +51,7 @@ field_output::field_output(const case_config& c, std::string out_dir, simulation
         std::find(maxima.begin(), maxima.end(), "max_speed.asc") != maxima.end())
       raster_->resume_maxima(dir_ + "/max_depth.asc", dir_ + "/max_speed.asc");
   }
+  if (case_.output.flood_maps) maps_ = std::make_unique<flood_maps>(case_, sim, dir_);
   if (case_.output.walls && sim.world().has_set("virtual"))
     write_vtu(dir_ + "/virtual.vtu", sim.world().set("virtual"), {}, 0.0);
 }
@@ -62,8 +63,17 @@ bool field_output::due(double t, bool final) const {
   return final;
 }
 
+void field_output::after_step(simulation& sim) {
+  const double t = sim.world().clock().time;
+  if (maps_ && maps_->due(t)) maps_->sample(sim, t);
+}
+
 void field_output::write(simulation& sim, double t, bool final) {
   auto& f = sim.world().set("fluid");
+  if (maps_) {  // sampled at every output and rewritten, so a stopped run keeps its maps
+    maps_->sample(sim, t);
+    for (const auto& name : maps_->write()) frames_.add_running_maximum(name);
+  }
   if (raster_) {  // the maxima over every output, kept current so that a restart can take them over
     raster_->sample(sim.scheduler().par(), f.get<position_x>(), f.get<position_y>(),
                     f.get<smoothing_length>(), f.get<mass>(), f.get<density>(), f.get<depth>(),
@@ -74,7 +84,7 @@ void field_output::write(simulation& sim, double t, bool final) {
   }
   const bool fields = due(t, final);
   if (!fields && !particles_csv_) {
-    if (raster_) frames_.write();
+    if (raster_ || maps_) frames_.write();
     return;
   }
   {

@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "systems/output/output_frames.hpp"
+#include "systems/output/flood_maps.hpp"
 #include "systems/output/raster_output.hpp"
 #include "systems/output/vtu_writer.hpp"
 #include "systems/setup/case_file.hpp"
@@ -35,6 +36,8 @@ class field_output {
   /// Called at t = 0 and at every output stop (`final` at the last); writes the files due at `t` as frame
   /// frames().frame_at(t) and rewrites outputs.json.
   void write(simulation& sim, double t, bool final);
+  /// After a step: samples the flood maps when [output] map_interval has passed.
+  void after_step(simulation& sim);
   /// The frames and their files.
   const output_frames& frames() const { return frames_; }
 
@@ -49,6 +52,7 @@ class field_output {
   output_frames frames_;
   std::unique_ptr<pvd_collection> pvd_;
   std::unique_ptr<raster_accumulator> raster_;
+  std::unique_ptr<flood_maps> maps_;
   std::vector<real> area_;  // the derived column `area`, filled at each output
 };
 

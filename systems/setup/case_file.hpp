@@ -31,10 +31,19 @@
 ///                the case); raster: file = "dem.tif" (any raster GDAL opens: GeoTIFF, ESRI ASCII, ...; relative
 ///                to the case), band (1), spacing (absent: one bed particle at the centre of every valid cell,
 ///                area = the cell's; given: a square lattice from the raster's corner, bilinear between valid
-///                cell centres, points next to nodata left out), manning (constant)
+///                cell centres, points next to nodata left out), manning (constant; also where the Manning raster
+///                has no data), manning_file (a raster of n: the cell under each bed particle), closure = walls |
+///                none (walls: closed walls along the valid-data area, systems/setup/raster/valid_area.hpp),
+///                closure_spacing (m, default half the first fluid spacing), closure_inset (m, default
+///                closure_spacing: the walls run this far inside the valid area; also the simplification
+///                tolerance), closure_rounding (m, default the first fluid spacing: the opening radius). A file
+///                bed's manning column is replaced by `manning` when that key is written
 ///   [[fluid]]    a region, one of: a rectangle x = [min, max], y = [min, max] (2-D); polygon = [[x, y], ...]
 ///                (2-D, >= 3 points, either winding, closed implicitly, not self-intersecting); a circle centre =
-///                [x, y], radius (2-D). spacing (> 0), depth (>= 0) or surface (m, a number, or for a rectangle
+///                [x, y], radius (2-D); surface_file = "surface.tif" (2-D, a raster of the surface: water where it
+///                has data, inside the bed raster's valid area; no depth or surface then). fit_depth (bool; default
+///                true for surface-given water over a raster or file bed: masses fitted to the SPH depth, water at
+///                rest, systems/solver/initial_depth_fit.cpp). spacing (> 0), depth (>= 0) or surface (m, a number, or for a rectangle
 ///                [left, right] in 1-D / [sw, se, nw, ne] in 2-D for a linear/bilinear surface), velocity =
 ///                [u(, v)], lattice (2-D: square | hexagonal; polygons and circles default to square, a rectangle
 ///                without it keeps the fitted lattice N = floor(L/Δ) + 1 per axis). Lattice rule: points at
@@ -64,7 +73,8 @@
 ///                smaller than ratio × the largest initial area inside a zone are merged; zones may not overlap
 ///                splitting zones
 ///   [[gauge]]    name, x, y (2-D), measured (column in the reference file, default "<name>_m"): depth /
-///                surface / velocity series written to gauges.csv at every output
+///                surface / velocity series written to gauges.csv after every step and at every output; or file =
+///                "points.csv" alone (header with name|gauge, x|x_m, y|y_m: one gauge per row, names lower-cased)
 ///   [[probe]]    name, start = [x, y] (1-D: x), end, points (>= 2): a line of points written to
 ///                probe_<name>.csv (time, s, x, y, depth, surface, u, v) at every output
 ///   [output]     vtu (true), vtu_times (default every output), columns (fluid columns of the VTU and particle
@@ -73,12 +83,16 @@
 ///                walls (false: also write the virtual particles once), raster_cell (m, 2-D; 0 = none:
 ///                depth/speed at each VTU time and max depth/speed over all outputs as ESRI .asc),
 ///                gauge_columns (fluid columns but depth, e.g. a plug-in's, sampled at every [[gauge]]: a column
-///                <gauge>_<column> in gauges.csv; needs [[gauge]] tables)
+///                <gauge>_<column> in gauges.csv; needs [[gauge]] tables), gauge_interval (s, 0 = every step),
+///                flood_maps (bool, 2-D: systems/output/flood_maps.hpp), map_format (geotiff | asc), map_interval
+///                (s, 0 = outputs only), map_arrival_depth (m, 0.01), map_origin = [x, y], map_cell, map_size =
+///                [nx, ny] (the map grid; default the bed raster's)
 ///   plugins      (top level) = ["name", ...]: plug-ins whose systems join the step pipeline, in this order
 ///   [plugin.<name>]  that plug-in's keys (booleans, integers, numbers, strings or arrays of numbers), handed
 ///                to its systems as parameters; the plug-in must be in `plugins`. Which keys a plug-in
 ///                accepts and their types are checked against the system registry by the simulation.
-///   [reference]  type = none | ritter | stoker | lake_at_rest | thacker | gauges | uniform_flow | steady_flow;
+///   [reference]  type = none | ritter | stoker | lake_at_rest | thacker | gauges | gauge_peaks | uniform_flow |
+///                steady_flow; gauge_peaks: file (CSV: gauge, max_surface_m, arrival_s), arrival_depth (0.005 m);
 ///                uniform_flow: depth, velocity (the normal flow), steady_flow: discharge, downstream_depth (the
 ///                frictionless subcritical steady state over the bed, by Bernoulli); both: x = [min, max] (the
 ///                stretch compared, along y = domain centre), after (s: observations from then on are compared); gauges: file (CSV with
@@ -159,6 +173,7 @@ struct bed_config {
   std::string closure = "walls";           ///< raster: walls along the valid-data area | none
   double closure_spacing = 0;              ///< raster: particle spacing of the closure walls [m]
   double closure_inset = 0;                ///< raster: the closure runs this far inside the valid area [m]
+  double closure_rounding = 0;             ///< raster: radius of the opening that rounds its corners [m]
   bool manning_given = false;              ///< `manning` was written (a file bed's column is then replaced)
   std::string manning_file;                ///< raster: a raster of Manning's n (nodata cells take `manning`)
   std::shared_ptr<const raster::raster_grid> manning_grid;  ///< that raster as read
@@ -241,6 +256,12 @@ struct output_config {
   double raster_cell = 0;           ///< 2-D: ESRI ASCII rasters with this cell (0: none)
   std::vector<std::string> gauge_columns;  ///< extra fluid columns sampled at every gauge
   double gauge_interval = 0;        ///< gauges are sampled at least this far apart in time [s] (0: every step)
+  bool flood_maps = false;          ///< 2-D: flood maps (max depth, speed, surface, arrival, final depth, hazard)
+  std::string map_format = "geotiff";  ///< geotiff | asc
+  double map_interval = 0;          ///< maps sampled at every output and at least this often [s] (0: outputs only)
+  double map_arrival_depth = 0.01;  ///< depth that marks the arrival on flood_arrival_time [m]
+  double map_x0 = 0, map_y0 = 0, map_cell = 0;  ///< the map grid's lower-left corner and cell (0: the bed raster's)
+  int map_nx = 0, map_ny = 0;       ///< the map grid's size
 };
 
 /// A probe line: depth, surface and velocity at evenly spaced points between two ends, at every output.

@@ -179,11 +179,11 @@ void generate_fluid(const case_config& c, engine::particle_store& fluid, std::ve
       if (!water) continue;
       const bool fit = b.fit_depth.value_or(false);
       if (!r.surface.empty()) {
-        water->push_back({true, r.surface[m], fit});
+        water->push_back({true, r.surface[m], fit, static_cast<std::uint32_t>(n)});
       } else if (b.depth) {
-        water->push_back({false, *b.depth, fit});
+        water->push_back({false, *b.depth, fit, static_cast<std::uint32_t>(n)});
       } else if (b.surface.size() == 1) {
-        water->push_back({true, b.surface[0], fit});
+        water->push_back({true, b.surface[0], fit, static_cast<std::uint32_t>(n)});
       } else {
         // Linear (1-D) or bilinear (2-D, SW SE NW NE) in the block's local coordinates.
         const double s = (px - b.x_min) / (b.x_max - b.x_min);
@@ -191,7 +191,7 @@ void generate_fluid(const case_config& c, engine::particle_store& fluid, std::ve
         const auto& e = b.surface;
         const double eta = two_d ? (1 - t) * ((1 - s) * e[0] + s * e[1]) + t * ((1 - s) * e[2] + s * e[3])
                                  : (1 - s) * e[0] + s * e[1];
-        water->push_back({true, eta, fit});
+        water->push_back({true, eta, fit, static_cast<std::uint32_t>(n)});
       }
     }
   }

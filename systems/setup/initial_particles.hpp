@@ -13,6 +13,7 @@
 ///    a marker; particles closer than Δv_min/2 to a later one are merged into the later one with the
 ///    normalised mean normal (the bisector at a shared corner).
 
+#include <cstdint>
 #include <span>
 #include <vector>
 
@@ -36,6 +37,7 @@ struct initial_water {
   bool is_surface = false;  ///< value is a surface elevation η (d = η − b_i), else a depth
   double value = 0;         ///< η or d [m]
   bool fit = false;         ///< fit the mass to the SPH depth (water at rest on real terrain)
+  std::uint32_t region = 0; ///< the [[fluid]] table it comes from
 };
 
 /// Appends the fluid regions' particles to `fluid`: position, velocity (both u and û), h, h0, area. For each

@@ -383,12 +383,15 @@ void simulation::initialise() {
     auto m = fluid.get<mass>(), mref = fluid.get<reference_mass>();
     std::vector<std::uint8_t> keep(fluid.size(), 1);
     std::size_t dry = 0;
+    region_counts_.assign(case_.fluid.size(), {0, 0});
+    for (const auto& w : init) ++region_counts_[w.region].first;
     for (std::size_t i = 0; i < fluid.size(); ++i) {
       const auto& w = init[ids[i]];
       const double di = w.is_surface ? w.value - static_cast<double>(b[i]) : w.value;
       if (!(di > 0)) {
         keep[i] = 0;
         ++dry;
+        ++region_counts_[w.region].second;
         continue;
       }
       d[i] = d0[i] = static_cast<real>(di);

@@ -121,6 +121,8 @@ class simulation {
   std::size_t initial_particles() const { return initial_particles_; }
   /// Total fluid mass after the initialisation of the run (carried across restarts).
   double initial_mass() const { return initial_mass_; }
+  /// Per [[fluid]] region: particles kept after clipping and the dry ones removed at initialisation (d <= 0).
+  const std::vector<std::pair<std::size_t, std::size_t>>& region_counts() const { return region_counts_; }
   /// Whether there is bed data at all (slope and friction terms are needed).
   bool has_bed_data() const { return case_.bed.has_value(); }
 
@@ -146,6 +148,7 @@ class simulation {
   std::function<void(engine::pipeline_recipe&)> edit_recipe_;
   engine::pipeline_recipe step_recipe_;
   std::size_t initial_particles_ = 0;
+  std::vector<std::pair<std::size_t, std::size_t>> region_counts_;  // (generated after clipping, dry) per region
   double initial_mass_ = 0;
   std::map<std::string, double> carried_counters_;  // counter totals before a restart
 };

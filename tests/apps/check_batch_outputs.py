@@ -178,11 +178,15 @@ def check_frames_of(d, times, kinds):
             for c, name in enumerate(header[2:], start=2):
                 if name in vtu and float(r[c]) != vtu[name][i]:
                     fail(f"{d}: particles_{k:04d}.csv row {i} {name} = {r[c]}, the VTU {vtu[name][i]}")
-    for series in ("gauges.csv", "mass_balance.csv"):
-        _, rows = csv_table(os.path.join(d, series))
-        got = [float(r[0]) for r in rows]
-        if len(got) != len(times) or any(abs(a - b) > 1e-9 for a, b in zip(got, times)):
-            fail(f"{d}: {series} rows at {got}, output times {times}")
+    _, rows = csv_table(os.path.join(d, "mass_balance.csv"))
+    got = [float(r[0]) for r in rows]
+    if len(got) != len(times) or any(abs(a - b) > 1e-9 for a, b in zip(got, times)):
+        fail(f"{d}: mass_balance.csv rows at {got}, output times {times}")
+    # Gauges are sampled after every step and at every output: increasing times that include every output time.
+    _, rows = csv_table(os.path.join(d, "gauges.csv"))
+    got = [float(r[0]) for r in rows]
+    if any(b <= a for a, b in zip(got, got[1:])) or any(min(abs(g - t) for g in got) > 1e-9 for t in times):
+        fail(f"{d}: gauges.csv rows at {got}, output times {times}")
     _, rows = csv_table(os.path.join(d, "probe_centre_line.csv"))
     if sorted({float(r[0]) for r in rows}) != times:
         fail(f"{d}: probe_centre_line.csv times {sorted({float(r[0]) for r in rows})}")

@@ -36,6 +36,7 @@ void read_bed_table(const std::string& path, const toml::table& tab, case_config
       t.fail("closure", "\"walls\" (closed walls along the raster's valid-data area) or \"none\", got '" + b.closure + "'");
     b.closure_spacing = t.positive("closure_spacing", 0.5 * c.fluid.front().spacing);
     b.closure_inset = t.positive("closure_inset", b.closure_spacing);
+    b.closure_rounding = read_nonneg(t, "closure_rounding", c.fluid.front().spacing);
   } else if (b.profile != "file") {
     b.spacing = b.profile == "flat" ? t.positive("spacing", c.fluid.empty() ? 1.0 : c.fluid.front().spacing)
                                     : t.positive("spacing");

@@ -182,6 +182,23 @@ void read_output_table(const std::string& path, const toml::table& tab, case_con
   o.raster_cell = read_nonneg(t, "raster_cell", 0.0);
   if (o.raster_cell > 0 && !two_d) t.fail("raster_cell", "0 in a 1-D case (rasters are 2-D)");
   o.gauge_interval = read_nonneg(t, "gauge_interval", 0.0);
+  o.flood_maps = read_bool(t, tab, "flood_maps", false);
+  if (o.flood_maps && !two_d) t.fail("flood_maps", "false in a 1-D case (maps are 2-D)");
+  o.map_format = t.text("map_format").value_or("geotiff");
+  if (o.map_format != "geotiff" && o.map_format != "asc")
+    t.fail("map_format", "\"geotiff\" or \"asc\", got '" + o.map_format + "'");
+  o.map_interval = read_nonneg(t, "map_interval", 0.0);
+  o.map_arrival_depth = t.positive("map_arrival_depth", 0.01);
+  if (t.has("map_origin") || t.has("map_cell") || t.has("map_size")) {
+    std::tie(o.map_x0, o.map_y0) = read_point(t, "map_origin");
+    o.map_cell = t.positive("map_cell");
+    auto size = t.numbers("map_size", 2);
+    if (!size || !((*size)[0] >= 1 && (*size)[1] >= 1 && (*size)[0] <= 1e5 && (*size)[1] <= 1e5) ||
+        (*size)[0] != std::floor((*size)[0]) || (*size)[1] != std::floor((*size)[1]))
+      t.fail("map_size", "[nx, ny], whole numbers of cells from 1 to 100000 (with map_origin and map_cell)");
+    o.map_nx = static_cast<int>((*size)[0]);
+    o.map_ny = static_cast<int>((*size)[1]);
+  }
   o.gauge_columns = read_strings(t, tab, "gauge_columns", "fluid column names");
   for (std::size_t k = 0; k < o.gauge_columns.size(); ++k) {
     if (o.gauge_columns[k] == "depth")

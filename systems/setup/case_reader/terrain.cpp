@@ -41,7 +41,7 @@ void add_closure(const std::string& path, case_config& c) {
   auto& b = *c.bed;
   std::vector<raster::area_ring> rings;
   try {
-    rings = raster::valid_area_rings(*b.grid, b.closure_inset, b.closure_inset);
+    rings = raster::valid_area_rings(*b.grid, b.closure_inset, b.closure_inset, b.closure_rounding);
   } catch (const std::runtime_error& e) {
     throw input_error(path + ": key 'bed.closure': " + e.what());
   }
@@ -60,8 +60,9 @@ void add_closure(const std::string& path, case_config& c) {
     segments += segs.size();
     c.wall_outlines.push_back({ring.vertices, ring.outer, "bed.closure"});
   }
-  spdlog::info("bed.closure: {} ring(s) along the valid area of '{}' ({} segments, {:.0f} m, inset {} m, spacing {} m)",
-               rings.size(), b.file, segments, length, b.closure_inset, b.closure_spacing);
+  spdlog::info("bed.closure: {} ring(s) along the valid area of '{}' ({} segments, {:.0f} m, inset {} m, corner radius "
+               "{} m, spacing {} m)", rings.size(), b.file, segments, length, b.closure_inset, b.closure_rounding,
+               b.closure_spacing);
 }
 }  // namespace
 

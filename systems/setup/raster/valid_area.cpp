@@ -47,7 +47,7 @@ void add_polygon(const OGRPolygon& poly, std::vector<area_ring>& out) {
 }
 }  // namespace
 
-std::vector<area_ring> valid_area_rings(const raster_grid& g, double inset, double tolerance) {
+std::vector<area_ring> valid_area_rings(const raster_grid& g, double inset, double tolerance, double rounding) {
   GDALAllRegister();
   auto fail = [&](const std::string& what) {
     throw std::runtime_error("raster '" + g.path + "': " + what + (CPLGetLastErrorMsg()[0] ? std::string(": ") + CPLGetLastErrorMsg() : ""));
@@ -78,9 +78,12 @@ std::vector<area_ring> valid_area_rings(const raster_grid& g, double inset, doub
   for (auto& f : *layer) {
     const OGRGeometry* geom = f->GetGeometryRef();
     if (!geom) continue;
-    std::unique_ptr<OGRGeometry> shrunk(inset > 0 ? geom->Buffer(-inset, 8) : geom->clone());
-    if (!shrunk) fail("GEOS cannot shrink the valid area (is GDAL built with GEOS?)");
-    if (shrunk->IsEmpty()) continue;
+    // An opening: shrunk by inset + rounding, grown back by rounding (inside the area shrunk by inset).
+    std::unique_ptr<OGRGeometry> eroded(inset + rounding > 0 ? geom->Buffer(-(inset + rounding), 8) : geom->clone());
+    if (!eroded) fail("GEOS cannot shrink the valid area (is GDAL built with GEOS?)");
+    if (eroded->IsEmpty()) continue;
+    std::unique_ptr<OGRGeometry> shrunk(rounding > 0 ? eroded->Buffer(rounding, 8) : eroded->clone());
+    if (!shrunk) fail("GEOS cannot grow the valid area back");
     std::unique_ptr<OGRGeometry> simple(tolerance > 0 ? shrunk->SimplifyPreserveTopology(tolerance) : shrunk->clone());
     if (!simple) fail("GEOS cannot simplify the valid area");
     const auto type = wkbFlatten(simple->getGeometryType());
@@ -95,8 +98,10 @@ std::vector<area_ring> valid_area_rings(const raster_grid& g, double inset, doub
   }
   std::erase_if(out, [](const area_ring& r) { return r.vertices.size() < 3; });
   if (out.empty())
-    throw std::runtime_error("raster '" + g.path + "': no part of the valid-data area is wider than twice the inset " +
-                             std::to_string(inset) + " (nothing left to close)");
+    throw std::runtime_error("raster '" + g.path + "': no part of the valid-data area is wider than 2(inset + rounding) = " +
+                             std::to_string(2 * (inset + rounding)) +
+                             " (nothing left to close): lower bed.closure_inset or bed.closure_rounding, or set "
+                             "bed.closure = \"none\"");
   return out;
 }
 

@@ -73,7 +73,7 @@ engine::system_registry registry() {
 TEST_CASE("the closure rings of a raster run inside its valid cells, around the rim and the nodata hole") {
   files f;
   const auto c = systems::load_case_text(case_text("[[fluid]]\nsurface_file = \"surface.tif\"\nspacing = 1.0\n"), f.path());
-  const auto rings = systems::raster::valid_area_rings(*c.bed->grid, 0.5, 0.5);
+  const auto rings = systems::raster::valid_area_rings(*c.bed->grid, 0.5, 0.5, 1.0);  // the case's defaults
   REQUIRE(rings.size() == 2);
   CHECK(rings[0].outer != rings[1].outer);
   for (const auto& r : rings) {

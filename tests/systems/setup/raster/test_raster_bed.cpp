@@ -148,7 +148,8 @@ TEST_CASE("an ESRI ASCII raster is read the same way") {
   CHECK(g.transform[3] == 240);
   CHECK(g.at(2, 0) == 3);
   CHECK_FALSE(g.valid(1, 1));
-  const auto c = systems::load_case_text(case_text("file = \"dem.asc\"\n"), (dir / "case.toml").string());
+  // Too small a raster to close along its valid area at these spacings: no closure walls.
+  const auto c = systems::load_case_text(case_text("file = \"dem.asc\"\nclosure = \"none\"\n"), (dir / "case.toml").string());
   engine::particle_store bed("bed");
   systems::generate_bed(c, bed);
   CHECK(bed.size() == 5);

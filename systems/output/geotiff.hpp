@@ -1,0 +1,27 @@
+#pragma once
+/// \file geotiff.hpp
+/// Writing one-band float32 rasters through GDAL (GeoTIFF, or ESRI ASCII through GDAL's AAIGrid driver) with a
+/// geotransform, a CRS and a nodata value. This header does not include GDAL; only geotiff.cpp does (library
+/// swsph_output_gdal), so the engine and the physics systems never see it.
+
+#include <array>
+#include <span>
+#include <string>
+
+namespace swsph::systems {
+
+/// A north-up raster to write: nx × ny values, row 0 the northernmost, with its GDAL geotransform.
+struct raster_image {
+  int nx = 0, ny = 0;
+  std::array<double, 6> transform{};  ///< x = t0 + i·t1, y = t3 + j·t5 at cell corners (t5 < 0)
+  std::string crs_wkt;                ///< "" = none
+  double nodata = -9999;              ///< written for NaN values
+};
+
+/// Writes `values` (row-major, row 0 north; NaN = nodata) to `path` as a GeoTIFF (`format` "geotiff", DEFLATE)
+/// or an ESRI ASCII grid (`format` "asc"), atomically (a temporary file renamed over `path`). Throws
+/// std::runtime_error naming the file and GDAL's reason when it cannot be written.
+void write_raster_image(const std::string& path, const std::string& format, const raster_image& image,
+                        std::span<const double> values);
+
+}  // namespace swsph::systems
