@@ -1,7 +1,8 @@
 #!/usr/bin/python3
 """Proves that SIGTERM (what batch schedulers send at a job's time limit) and SIGINT stop `swsph run` cleanly:
 while stepping, with exit 143 / 130, a checkpoint that restarts, metrics.json and run_summary.json with
-"completed": false; during set-up, with the same exit status and a run_summary.json saying so.
+"completed": false and a progress.json saying interrupted with that exit status; during set-up, with the same
+exit status and a run_summary.json saying so.
 Usage: check_signals.py SWSPH CASES_DIR OUT_DIR"""
 import glob
 import json
@@ -60,6 +61,11 @@ for sig, code in ((signal.SIGTERM, 143), (signal.SIGINT, 130)):
     check(os.path.exists(os.path.join(d, "metrics.json")), f"{name} while stepping: metrics.json written")
     check(not summary(d)["completed"], f"{name} while stepping: run_summary.json says completed false")
     check(not glob.glob(os.path.join(d, "*.tmp")), f"{name} while stepping: no .tmp file left")
+    pj = os.path.join(d, "progress.json")
+    prog = json.load(open(pj)) if os.path.exists(pj) else {}
+    check(prog.get("state") == "interrupted" and prog.get("exit_status") == code,
+          f"{name} while stepping: progress.json says interrupted with exit status {code} (got {prog.get('state')}, "
+          f"{prog.get('exit_status')})")
     if sig == signal.SIGTERM and ckpts:
         # The checkpoint restarts (stopped again once it runs).
         rc2, log2 = run_and_signal(["--restart", ckpts[0], "--out", d + "_restart", "--threads", "1", "--quiet"],
