@@ -11,9 +11,14 @@
 ///         reference_smoothing_length; virtual/* (with walls); neighbours/fluid_virtual; solver/settings.
 /// Writes: clock (dt). Counters: timestep_flow_limited / timestep_bed_limited / timestep_wall_limited: steps
 ///         whose Δt was set by the flow term with h_i, by the flow term with the bed length c_h√V_b,min (1-D:
-///         c_h V_b,min, the bed spacing), or by τ_wall; the other steps were set by Δt_max or a stop. A bed
-///         finer than the fluid makes the bed length bind: in 1-D with Δ = 0.05 m and a 0.005 m bed the step is
-///         ~10× below the flow's CFL step (issue 14).
+///         c_h V_b,min, the bed spacing), or by τ_wall; the other steps were set by Δt_max or a stop.
+/// The bed length is why a 1-D run with a bed finer than its fluid steps ~10× below the flow's CFL step (issue 14),
+/// and it is needed. Measured on tests/data/stress/reservoir_1d.toml to 10 s with bed.spacing = 0.005 (fluid
+/// 0.05 m): 20 558 steps as written; without the bed term 1475 steps, but 10 % of the particles end more than 5 m
+/// from the small-step run at 5 s (the front runs over the hump's bed particles without seeing them); with the
+/// bed length over |u_i| alone (no wave speed) 15 457 steps and every particle within 0.045 m — no more than
+/// the 0.068 m between the 0.05 m and 0.005 m beds, so not worth a departure from eq. 10. A bed as fine as the
+/// fluid does not bind the step at the start; a 1-D user who wants larger steps gives the bed the fluid's spacing.
 /// Phase:  timestep.   Timing group: A(t).
 /// Choices (scheme.md §13, §21.6-7): τ_wall is the time to cover half the distance to an image (the code's
 /// 0.5 r/(|u·x| + 10⁻¹⁰) has units s/m); a step is never of zero length (the code takes a zero step before
