@@ -23,6 +23,10 @@
 
 #include "engine/real.hpp"
 
+/// Forces inlining of the small SIMD helpers and evaluators: GCC otherwise keeps some of them out of line and
+/// passes every vector through memory (measured: a third of the pair loop's time in calls).
+#define SWSPH_SIMD_INLINE [[gnu::always_inline]] inline
+
 namespace swsph::engine {
 
 namespace stdx = std::experimental;
@@ -35,20 +39,20 @@ using vmask = vreal::mask_type;
 inline constexpr std::size_t lanes = vreal::size();
 
 /// a where m, else b (scalar).
-constexpr real select(bool m, real a, real b) { return m ? a : b; }
+SWSPH_SIMD_INLINE constexpr real select(bool m, real a, real b) { return m ? a : b; }
 /// a where m, else b (lane by lane).
-inline vreal select(const vmask& m, const vreal& a, vreal b) {
+SWSPH_SIMD_INLINE vreal select(const vmask& m, const vreal& a, vreal b) {
   stdx::where(m, b) = a;
   return b;
 }
 /// std::max(a, b) (scalar).
-constexpr real vmax(real a, real b) { return std::max(a, b); }
+SWSPH_SIMD_INLINE constexpr real vmax(real a, real b) { return std::max(a, b); }
 /// Lane-wise maximum.
-inline vreal vmax(const vreal& a, const vreal& b) { return stdx::max(a, b); }
+SWSPH_SIMD_INLINE vreal vmax(const vreal& a, const vreal& b) { return stdx::max(a, b); }
 /// std::min(a, b) (scalar).
-constexpr real vmin(real a, real b) { return std::min(a, b); }
+SWSPH_SIMD_INLINE constexpr real vmin(real a, real b) { return std::min(a, b); }
 /// Lane-wise minimum.
-inline vreal vmin(const vreal& a, const vreal& b) { return stdx::min(a, b); }
+SWSPH_SIMD_INLINE vreal vmin(const vreal& a, const vreal& b) { return stdx::min(a, b); }
 
 /// The row indices of one lane-width block of a CSR list: entries k .. k + lanes of `index` up to `end`; the
 /// lanes past `end` repeat `self` (the source particle, masked out by the caller through r = 0).
@@ -58,7 +62,7 @@ struct lane_block {
 };
 
 /// Fills a block from index[k .. min(k + lanes, end)).
-inline lane_block block_at(const std::uint32_t* index, std::uint32_t k, std::uint32_t end, std::uint32_t self) {
+SWSPH_SIMD_INLINE lane_block block_at(const std::uint32_t* index, std::uint32_t k, std::uint32_t end, std::uint32_t self) {
   lane_block b;
   b.used = std::min<std::uint32_t>(static_cast<std::uint32_t>(lanes), end - k);
   for (std::uint32_t l = 0; l < lanes; ++l) b.row[l] = l < b.used ? index[k + l] : self;
@@ -66,7 +70,7 @@ inline lane_block block_at(const std::uint32_t* index, std::uint32_t k, std::uin
 }
 
 /// column[row[l]] in lane l.
-inline vreal gather(std::span<const real> column, const lane_block& b) {
+SWSPH_SIMD_INLINE vreal gather(std::span<const real> column, const lane_block& b) {
   return vreal([&](auto l) { return column[b.row[l]]; });
 }
 

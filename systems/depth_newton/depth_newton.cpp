@@ -73,7 +73,10 @@ void depth_newton::run(engine::step_context& ctx) {
   const real dt = static_cast<real>(ctx.clock().dt);
   const real inv_dm = 1 / dm;
   const real image_factor = 2 * st.h_over_dx;
-  auto law = [&](std::size_t i, real r) { return h0[i] * std::pow(rho_w * d0[i] / r, inv_dm); };
+  // h = h0 (ρ_ref/ρ)^{1/d_m}; in 2-D the power is a square root (exact rounding, no pow call).
+  auto law = [&](std::size_t i, real r) {
+    return dim == 2 ? h0[i] * std::sqrt(rho_w * d0[i] / r) : h0[i] * std::pow(rho_w * d0[i] / r, inv_dm);
+  };
 
   // Predictor (Algorithm 4 stage 1). The linear factors are continued smoothly by an exponential below 1/2,
   // so a violent compression or expansion can never make ρ or h negative.

@@ -55,7 +55,7 @@ struct riemann_two_shocks {
   static constexpr const char* name = "riemann";
   /// p* = ½ ρ_w g d*² for the pair's reconstructed states.
   template <class T>
-  static T star_pressure(T dl, std::type_identity_t<T> dr, std::type_identity_t<T> vl, std::type_identity_t<T> vr,
+  SWSPH_SIMD_INLINE static T star_pressure(T dl, std::type_identity_t<T> dr, std::type_identity_t<T> vl, std::type_identity_t<T> vr,
                          const flux_constants& k) {
     using std::sqrt;
     // A vacuum or dry state computes on (NaN, never used) and is replaced by 0 at the end.
@@ -69,7 +69,7 @@ struct riemann_two_shocks {
     return engine::select(wet, real(0.5) * k.rho_w * k.g * ds * ds, T(0));
   }
   template <class T>
-  pair_coefficients_t<T> operator()(const pair_state_t<T>& s, const flux_constants& k) const {
+  SWSPH_SIMD_INLINE pair_coefficients_t<T> operator()(const pair_state_t<T>& s, const flux_constants& k) const {
     const T vl = s.ulx * s.ex + s.uly * s.ey, vr = s.urx * s.ex + s.ury * s.ey;
     const T ps = star_pressure(s.dl, s.dr, vl, vr, k);
     return {ps * s.p_i, ps * s.p_j};
@@ -81,7 +81,7 @@ struct riemann_two_shocks {
 struct lax_friedrichs {
   static constexpr const char* name = "lax_friedrichs";
   template <class T>
-  pair_coefficients_t<T> operator()(const pair_state_t<T>& s, const flux_constants& k) const {
+  SWSPH_SIMD_INLINE pair_coefficients_t<T> operator()(const pair_state_t<T>& s, const flux_constants& k) const {
     using std::sqrt;
     const T delta = s.r * (s.ex * (s.urx - s.ulx) + s.ey * (s.ury - s.uly));
     const T rho_bar = real(0.5) * (s.rho_i + s.rho_j);
@@ -90,7 +90,7 @@ struct lax_friedrichs {
   }
   /// P/(Ωρ²) + Π/2 for both halves, with P = g ρ²/(2ρ_w) (so P_i p_i = g/(2ρ_w Ω_i)).
   template <class T>
-  static pair_coefficients_t<T> pressure_plus(const pair_state_t<T>& s, const flux_constants& k, T pi) {
+  SWSPH_SIMD_INLINE static pair_coefficients_t<T> pressure_plus(const pair_state_t<T>& s, const flux_constants& k, T pi) {
     const T pi_i = k.g * s.rho_i * s.rho_i / (2 * k.rho_w) * s.p_i;
     const T pj_j = k.g * s.rho_j * s.rho_j / (2 * k.rho_w) * s.p_j;
     return {pi_i + real(0.5) * pi, pj_j + real(0.5) * pi};
@@ -102,7 +102,7 @@ struct lax_friedrichs {
 struct artificial_viscosity {
   static constexpr const char* name = "artificial_viscosity";
   template <class T>
-  pair_coefficients_t<T> operator()(const pair_state_t<T>& s, const flux_constants& k) const {
+  SWSPH_SIMD_INLINE pair_coefficients_t<T> operator()(const pair_state_t<T>& s, const flux_constants& k) const {
     const T delta = s.r * (s.ex * (s.urx - s.ulx) + s.ey * (s.ury - s.uly));
     const T mu = s.h_bar * delta / (s.r * s.r + k.eps2);
     const T pi = engine::select(delta <= T(0), -k.av_alpha * s.c_bar * mu / (real(0.5) * (s.rho_i + s.rho_j)), T(0));
@@ -115,7 +115,7 @@ struct artificial_viscosity {
 struct no_stabiliser {
   static constexpr const char* name = "none";
   template <class T>
-  pair_coefficients_t<T> operator()(const pair_state_t<T>& s, const flux_constants& k) const {
+  SWSPH_SIMD_INLINE pair_coefficients_t<T> operator()(const pair_state_t<T>& s, const flux_constants& k) const {
     return lax_friedrichs::pressure_plus(s, k, T(0));
   }
 };
@@ -128,7 +128,7 @@ inline real minmod(real r) { return std::max(real(0), std::min(real(1), r)); }
 /// ψ(p/Δ)·Δ equals minmod(p, Δ) (0 for opposite signs, else the smaller in magnitude), so no division is
 /// needed; a jump below `tiny` (relative to the values, scheme.md §21.3) counts as smooth (ψ = 1).
 template <class T>
-inline void muscl(T phi_i, T phi_j, T proj_i, T proj_j, T& left, T& right) {
+SWSPH_SIMD_INLINE void muscl(T phi_i, T phi_j, T proj_i, T proj_j, T& left, T& right) {
   using std::abs;
   const T jump = phi_i - phi_j;
   const T tiny = real(1e-10) * (abs(phi_i) + abs(phi_j)) + real(1e-30);

@@ -89,14 +89,14 @@ struct radial_kernel {
   /// ∂W/∂r for a vector or scalar r (T = real or engine::vreal) with 1/h given: the same operations as dw(),
   /// so a scalar call is bit-identical to it (SIMD neighbour passes, engine/simd.hpp).
   template <class T>
-  static T dw_inv(T r, T ih, int dim) {
+  SWSPH_SIMD_INLINE static T dw_inv(T r, T ih, int dim) {
     const T norm = dim == 1 ? K::sigma_1 * ih * ih : K::sigma_2 * ih * ih * ih;
     return norm * K::shape(r * ih, dim).df;
   }
 
   /// W and ∂W/∂r for a vector or scalar r with 1/h given: the same operations as eval().
   template <class T>
-  static shape_value_t<T> eval_inv(T r, T ih, int dim) {
+  SWSPH_SIMD_INLINE static shape_value_t<T> eval_inv(T r, T ih, int dim) {
     const T norm = dim == 1 ? K::sigma_1 * ih : K::sigma_2 * ih * ih;
     const shape_value_t<T> s = K::shape(r * ih, dim);
     return {norm * s.f, norm * ih * s.df};
@@ -118,7 +118,7 @@ namespace detail {
 inline constexpr real pi = std::numbers::pi_v<real>;
 /// max(b − q, 0): the truncated-power building block of the B-splines (scalar or vector q).
 template <class T>
-constexpr T tp(real b, T q) {
+SWSPH_SIMD_INLINE constexpr T tp(real b, T q) {
   return engine::vmax(T(b) - q, T(0));
 }
 }  // namespace detail
@@ -133,7 +133,7 @@ struct cubic_spline : radial_kernel<cubic_spline> {
 
   /// f(q) and f'(q) of §6.1.
   template <class T>
-  static constexpr shape_value_t<T> shape(T q, int /*dim*/) {
+  SWSPH_SIMD_INLINE static constexpr shape_value_t<T> shape(T q, int /*dim*/) {
     const T a = detail::tp(2, q), b = detail::tp(1, q);
     return {(a * a * a - real(4) * b * b * b) * (real(1) / 6), -real(0.5) * a * a + real(2) * b * b};
   }
@@ -149,7 +149,7 @@ struct quadratic : radial_kernel<quadratic> {
 
   /// f(q) and f'(q) of §6.2.
   template <class T>
-  static constexpr shape_value_t<T> shape(T q, int /*dim*/) {
+  SWSPH_SIMD_INLINE static constexpr shape_value_t<T> shape(T q, int /*dim*/) {
     const T a = detail::tp(2, q);
     return {real(3) / 16 * a * a, -real(3) / 8 * a};
   }
@@ -165,7 +165,7 @@ struct quartic_spline : radial_kernel<quartic_spline> {
 
   /// f(q) and f'(q) of §6.2.
   template <class T>
-  static constexpr shape_value_t<T> shape(T q, int /*dim*/) {
+  SWSPH_SIMD_INLINE static constexpr shape_value_t<T> shape(T q, int /*dim*/) {
     const T a = detail::tp(real(2.5), q), b = detail::tp(real(1.5), q), c = detail::tp(real(0.5), q);
     const T a2 = a * a, b2 = b * b, c2 = c * c;
     return {a2 * a2 - real(5) * b2 * b2 + real(10) * c2 * c2, real(-4) * a2 * a + real(20) * b2 * b - real(40) * c2 * c};
@@ -182,7 +182,7 @@ struct quintic_spline : radial_kernel<quintic_spline> {
 
   /// f(q) and f'(q) of §6.2.
   template <class T>
-  static constexpr shape_value_t<T> shape(T q, int /*dim*/) {
+  SWSPH_SIMD_INLINE static constexpr shape_value_t<T> shape(T q, int /*dim*/) {
     const T a = detail::tp(3, q), b = detail::tp(2, q), c = detail::tp(1, q);
     const T a4 = a * a * a * a, b4 = b * b * b * b, c4 = c * c * c * c;
     return {a4 * a - real(6) * b4 * b + real(15) * c4 * c, real(-5) * a4 + real(30) * b4 - real(75) * c4};
@@ -199,7 +199,7 @@ struct gaussian : radial_kernel<gaussian> {
 
   /// f(q) and f'(q) of §6.2, both 0 for q ≥ 3.
   template <class T>
-  static shape_value_t<T> shape(T q, int /*dim*/) {
+  SWSPH_SIMD_INLINE static shape_value_t<T> shape(T q, int /*dim*/) {
     using std::exp;
     const T e = engine::select(q < T(support), exp(-q * q), T(0));
     return {e, real(-2) * q * e};
@@ -216,7 +216,7 @@ struct super_gaussian : radial_kernel<super_gaussian> {
 
   /// f(q) and f'(q) = −2q e^{−q²}(d/2 + 2 − q²) of §6.2, both 0 for q ≥ 3; depends on `dim`.
   template <class T>
-  static shape_value_t<T> shape(T q, int dim) {
+  SWSPH_SIMD_INLINE static shape_value_t<T> shape(T q, int dim) {
     using std::exp;
     const T e = engine::select(q < T(support), exp(-q * q), T(0));
     const T c = real(0.5) * real(dim) + real(1) - q * q;
@@ -234,7 +234,7 @@ struct bell : radial_kernel<bell> {
 
   /// f(q) and f'(q) = −12q(1−q)² of §6.2.
   template <class T>
-  static constexpr shape_value_t<T> shape(T q, int /*dim*/) {
+  SWSPH_SIMD_INLINE static constexpr shape_value_t<T> shape(T q, int /*dim*/) {
     const T a = detail::tp(1, q);
     return {(real(1) + real(3) * q) * a * a * a, real(-12) * q * a * a};
   }

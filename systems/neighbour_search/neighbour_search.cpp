@@ -17,6 +17,13 @@ namespace swsph::systems {
 namespace {
 /// Sources per parallel block; each block keeps its own buffer between calls (no allocation once warm).
 constexpr std::size_t search_block = 512;
+/// Every source searches at least this many cells each way: cells of 1/2 of the typical support make the
+/// 5x5 stencil hug the support circle (about 40 % of the candidates are pairs, against 9 % for the 3x3
+/// stencil of cells twice the typical support it replaced) and give row runs of about one vector.
+constexpr long min_reach = 2;
+/// Targets whose support is within this factor of the typical one are found from the main grid; larger ones
+/// ("big" targets) from the coarse grid.
+constexpr real cell_margin = real(1.25);
 
 real max_of(engine::parallel& par, std::span<const real> v) {
   return engine::parallel_reduce(
@@ -41,14 +48,15 @@ void neighbour_builder::build(engine::parallel& par, const point_cloud& src, con
   const bool uses_tgt_h = crit != search_criterion::source_h;
   const real hs_max = uses_src_h ? skin_src * max_of(par, src.h) : real(0);
   const real ht_max = uses_tgt_h ? skin_tgt * max_of(par, tgt.h) : real(0);
-  // Cells sized from the typical h (twice the median), not the largest: a few particles with a large h
-  // (a wet/dry front) would otherwise make every cell, and every stencil, huge. Particles with a larger
-  // support search a wider stencil themselves; targets with a larger support ("big" targets) are found from
-  // a second, coarse grid, so the symmetric criterion stays exact.
+  // Cells sized from the typical h (the median, with a margin), not the largest: a few particles with a
+  // large h (a wet/dry front) would otherwise make every cell, and every stencil, huge. Every source searches
+  // at least min_reach cells each way, particles with a larger support a wider stencil; targets with a
+  // support beyond min_reach cells ("big" targets) are found from a second, coarse grid, so the symmetric
+  // criterion stays exact.
   const real typical = uses_src_h ? skin_src * median_of(src.h, scratch_) : skin_tgt * median_of(tgt.h, scratch_);
   const real h_all = std::max(hs_max, ht_max);
-  const real h_cell = typical > 0 ? std::min(h_all, 2 * typical) : h_all;
-  const real cell = support * h_cell > 0 ? support * h_cell : real(1);
+  const real h_cell = typical > 0 ? std::min(h_all, cell_margin * typical) : h_all;
+  const real cell = support * h_cell > 0 ? support * h_cell / static_cast<real>(min_reach) : real(1);
   // Any cell size gives exact lists (stencils and the big-target test follow the actual cell), so a cached
   // grid of a static set is kept while its cell is within a factor 2 of the ideal one.
   const bool reuse = static_target_epoch && cached_ && *static_target_epoch == cached_epoch_ &&
@@ -63,9 +71,10 @@ void neighbour_builder::build(engine::parallel& par, const point_cloud& src, con
 
   if (!reuse) {
     big_.clear();
-    if (uses_tgt_h && support * ht_max > c)
+    const real reach = static_cast<real>(min_reach) * c;
+    if (uses_tgt_h && support * ht_max > reach)
       for (std::uint32_t j = 0; j < tgt.x.size(); ++j)
-        if (support * skin_tgt * tgt.h[j] > c) big_.push_back(j);
+        if (support * skin_tgt * tgt.h[j] > reach) big_.push_back(j);
     big_x_.resize(big_.size());
     big_y_.resize(big_.size());
     for (std::size_t k = 0; k < big_.size(); ++k) {
@@ -114,7 +123,7 @@ void neighbour_builder::build(engine::parallel& par, const point_cloud& src, con
       for (std::size_t i = b * search_block; i < last; ++i) {
         const real xi = src.x[i], yi = src.y[i];
         const real hi = uses_src_h ? skin_src * src.h[i] : real(0);
-        const long R = uses_src_h ? std::max(1L, static_cast<long>(std::ceil(support * hi / c))) : 1L;
+        const long R = uses_src_h ? std::max(min_reach, static_cast<long>(std::ceil(support * hi / c))) : min_reach;
         std::uint32_t count = 0;
         // The stencil's rows of cells, a vector of candidates at a time: the hits are appended without a
         // branch (each candidate is written, the count advances by its hit), in the grid's order.

@@ -13,9 +13,11 @@
 ///   symmetric  r_ij < κ·max(h_i, h_j)  (fluid-fluid: both gather and scatter halves of a pair are seen);
 ///   source_h   r_ij < κ·h_i            (fluid-virtual, fluid-open boundary);
 ///   target_h   r_ij < κ·h_j            (fluid-bed: the bed particle's own h, scheme.md §8).
-/// Cells are sized from the typical interaction radius (κ·2·median h, at most κ·max h); a particle with a
-/// larger support searches a correspondingly wider stencil, and targets with a larger support are found
-/// through a second coarse grid, so every criterion is exact however much h varies. Self pairs are excluded,
+/// Cells are half the typical interaction radius (κ·1.25·median h / 2, at most κ·max h / 2) and every source
+/// searches at least the 5x5 stencil; a particle with a larger support searches a correspondingly wider
+/// stencil, and targets with a larger support are found through a second coarse grid, so every criterion is
+/// exact however much h varies. Candidates are tested a vector at a time (engine/simd.hpp) from coordinates
+/// kept in the grid's order. Self pairs are excluded,
 /// coincident distinct particles are kept. Lists are built in parallel per fixed block of sources
 /// and are identical (including order) under every backend and thread count.
 
