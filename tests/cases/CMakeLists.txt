@@ -121,3 +121,6 @@ endfunction()
 swsph_stress_test(reservoir_1d reservoir_1d.toml)
 # A 0.02 m layer at 0.05 m spacing through a gated flume to its closed end wall (40 s per run here).
 swsph_stress_test(thin_flume thin_flume.toml LABEL validation)
+# Splitting next to walls and sharp corners: a splitting zone touching the tank, a rotated building, a concave
+# corner and a thin wall block (0.8 s, 3097 particles and 400 splits at the end; 45 s per run on a loaded machine).
+swsph_stress_test(split_obstacles split_obstacles.toml LABEL validation CHECKS "splits_total>100")
