@@ -4,6 +4,7 @@
 #include "systems/neighbour_search/neighbour_search.hpp"
 
 #include <algorithm>
+#include <cstring>
 #include <limits>
 
 #include "components/neighbours.hpp"
@@ -31,9 +32,13 @@ real max_of(engine::parallel& par, std::span<const real> v) {
 }
 }  // namespace
 
+/// The median of an evenly strided sample of at most 4096 values (deterministic; sizes cells only, so the
+/// sample needs no more precision, and the scratch stays small).
 real median_of(std::span<const real> v, std::vector<real>& scratch) {
   if (v.empty()) return 0;
-  scratch.assign(v.begin(), v.end());
+  const std::size_t stride = std::max<std::size_t>(1, v.size() / 4096);
+  scratch.clear();
+  for (std::size_t i = 0; i < v.size(); i += stride) scratch.push_back(v[i]);
   auto mid = scratch.begin() + static_cast<std::ptrdiff_t>(scratch.size() / 2);
   std::nth_element(scratch.begin(), mid, scratch.end());
   return *mid;
@@ -104,7 +109,29 @@ void neighbour_builder::build(engine::parallel& par, const point_cloud& src, con
 
   const std::size_t nblocks = (n + search_block - 1) / search_block;
   if (blocks_.size() < nblocks) blocks_.resize(nblocks);
-  if (block_used_.size() < nblocks) block_used_.resize(nblocks);
+  if (block_used_.size() < nblocks) block_used_.resize(nblocks, 0);
+  if (spill_.size() < nblocks) spill_.resize(nblocks);
+  // Each block writes straight into out.index, in a region sized from its previous count with a margin
+  // (what does not fit goes to a spill buffer); the regions are closed up in place afterwards, so the list
+  // exists once (a copy per block, as before, doubled the resident memory of the lists).
+  // The first build (no previous counts) counts first, so it never needs the spill either.
+  region_.resize(nblocks + 1);
+  bool counted = false;
+  auto lay_out = [&] {
+    region_[0] = 0;
+    for (std::size_t b = 0; b < nblocks; ++b) {
+      const std::size_t prev = block_used_[b];
+      region_[b + 1] = region_[b] + prev + prev / 4 + 256;
+    }
+    out.index.clear();
+    out.index.resize(region_[nblocks]);
+  };
+  if (!fresh_counts_) {
+    counted = true;
+    std::fill(region_.begin(), region_.end(), 0);  // capacity 0: every block counts only
+  } else {
+    lay_out();
+  }
   const auto order = grid_.order();
   const auto start = grid_.cell_start();
   const long ny = grid_.ny();
@@ -115,10 +142,13 @@ void neighbour_builder::build(engine::parallel& par, const point_cloud& src, con
   const long nx = grid_.nx();
   using engine::vreal;
   const vreal lane([](auto l) { return static_cast<real>(l); });
+  auto fill = [&](bool counting) {
   par.for_range(nblocks, 1, [&](std::size_t b0, std::size_t b1) {
     for (std::size_t b = b0; b < b1; ++b) {
-      auto& buf = blocks_[b];
-      std::size_t used = 0;
+      auto& buf = blocks_[b];  // one source's hits
+      auto& spill = spill_[b];
+      const std::size_t cap = region_[b + 1] - region_[b];
+      std::size_t used = 0;  // the block's entries so far (region, then spill)
       const std::size_t last = std::min(n, (b + 1) * search_block);
       for (std::size_t i = b * search_block; i < last; ++i) {
         const real xi = src.x[i], yi = src.y[i];
@@ -134,7 +164,7 @@ void neighbour_builder::build(engine::parallel& par, const point_cloud& src, con
         for (long row = ya; !order.empty() && xa <= xb && row <= yb; ++row) {
           const std::uint32_t kb = start[static_cast<std::size_t>(row * nx + xa)];
           const std::uint32_t ke = start[static_cast<std::size_t>(row * nx + xb + 1)];
-          if (buf.size() < used + (ke - kb)) buf.resize(std::max<std::size_t>(2 * buf.size(), used + (ke - kb) + 1024));
+          if (buf.size() < count + (ke - kb)) buf.resize(std::max<std::size_t>(2 * buf.size(), count + (ke - kb) + 256));
           for (std::uint32_t k = kb; k < ke; k += static_cast<std::uint32_t>(engine::lanes)) {
             vreal gx, gy;
             gx.copy_from(gx_.data() + k, engine::stdx::element_aligned);
@@ -152,10 +182,8 @@ void neighbour_builder::build(engine::parallel& par, const point_cloud& src, con
             const std::uint32_t nl = std::min<std::uint32_t>(static_cast<std::uint32_t>(engine::lanes), ke - k);
             for (std::uint32_t l = 0; l < nl; ++l) {
               const std::uint32_t j = order[k + l];
-              buf[used] = j;
-              const bool take = hit[l] && !(same_set && j == i);
-              used += take;
-              count += take;
+              buf[count] = j;
+              count += hit[l] && !(same_set && j == i);
             }
           }
         }
@@ -170,9 +198,8 @@ void neighbour_builder::build(engine::parallel& par, const point_cloud& src, con
             default: h = skin_tgt * tgt.h[j]; break;
           }
           if (r2 < s2 * h * h) {
-            if (buf.size() <= used) buf.resize(2 * buf.size() + 1024);
-            buf[used++] = j;
-            ++count;
+            if (buf.size() <= count) buf.resize(2 * buf.size() + 256);
+            buf[count++] = j;
           }
         };
         if (!big_.empty()) {
@@ -188,20 +215,49 @@ void neighbour_builder::build(engine::parallel& par, const point_cloud& src, con
         }
         // Lists against a static set are put in index order: their candidate order depends on the cached
         // grid (history), and a restarted run must sum in the same order as an uninterrupted one.
-        if (static_target_epoch)
-          std::sort(buf.begin() + static_cast<std::ptrdiff_t>(used - count), buf.begin() + static_cast<std::ptrdiff_t>(used));
+        if (counting) {
+          used += count;
+          continue;
+        }
+        if (static_target_epoch) std::sort(buf.begin(), buf.begin() + count);
+        if (spill.empty() && used + count <= cap)
+          std::copy(buf.begin(), buf.begin() + count, out.index.begin() + static_cast<std::ptrdiff_t>(region_[b] + used));
+        else
+          spill.insert(spill.end(), buf.begin(), buf.begin() + count);
+        used += count;
         out.offset[i + 1] = count;
       }
       block_used_[b] = used;
     }
   });
+  };
+  if (counted) {
+    fill(true);
+    lay_out();
+  }
+  fill(false);
+  fresh_counts_ = true;
   for (std::size_t i = 0; i < n; ++i) out.offset[i + 1] += out.offset[i];
-  out.index.resize(out.offset[n]);
-  par.for_range(nblocks, 1, [&](std::size_t b0, std::size_t b1) {
-    for (std::size_t b = b0; b < b1; ++b)
-      std::copy(blocks_[b].begin(), blocks_[b].begin() + static_cast<std::ptrdiff_t>(block_used_[b]),
-                out.index.begin() + out.offset[b * search_block]);
-  });
+  // Close up the regions in block order (each moves left, so in place); a block that outgrew its region
+  // (more than 25 % more pairs than at the last build) makes this one build assemble a new list instead.
+  const bool spilled = std::any_of(spill_.begin(), spill_.begin() + static_cast<std::ptrdiff_t>(nblocks),
+                                   [](const auto& v) { return !v.empty(); });
+  std::vector<std::uint32_t> fresh;
+  if (spilled) fresh.resize(out.offset[n]);
+  std::uint32_t* dst = spilled ? fresh.data() : out.index.data();
+  std::size_t pos = 0;
+  for (std::size_t b = 0; b < nblocks; ++b) {
+    auto& spill = spill_[b];
+    const std::size_t in_region = block_used_[b] - spill.size();
+    if (dst + pos != out.index.data() + region_[b])
+      std::memmove(dst + pos, out.index.data() + region_[b], in_region * sizeof(std::uint32_t));
+    pos += in_region;
+    std::copy(spill.begin(), spill.end(), dst + pos);
+    pos += spill.size();
+    if (!spill.empty()) std::vector<std::uint32_t>().swap(spill);
+  }
+  if (spilled) out.index.swap(fresh);
+  out.index.resize(pos);
 }
 
 neighbour_search::neighbour_search(std::string source, std::vector<search_target> targets, real support, real skin)

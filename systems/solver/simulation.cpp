@@ -407,6 +407,10 @@ void simulation::initialise() {
   check_interrupt("pipelines");
   init_scheduler_->prepare(init_);
   init_scheduler_->run_step(world_);
+  // The initialisation pass is done: free its systems (their search buffers and grids, several bytes per
+  // particle each, would otherwise stay resident for the whole run).
+  init_scheduler_.reset();
+  init_ = engine::pipeline{};
   initial_particles_ = fluid.size();
   initial_mass_ = total_mass();
   check_interrupt("initial depth");

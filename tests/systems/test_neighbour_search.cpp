@@ -1,7 +1,8 @@
 // Proves that the cell-linked neighbour search returns exactly the brute-force pair sets, for every
 // criterion (symmetric max-h, source h, target h), on random 1-D and 2-D clouds with widely varying h,
 // empty cells, particles on cell boundaries, one particle and zero particles, under every backend; and that
-// the system writes the lists it declares.
+// the system writes the lists it declares; and that a builder reused as the lists grow and shrink writes
+// the same lists, in the same order, as a fresh one.
 #include <doctest/doctest.h>
 
 #include <algorithm>
@@ -184,4 +185,25 @@ TEST_CASE("a few particles with a huge h among many small ones (wet/dry front)")
   auto one_d = random_cloud(1500, 1, 0.002, 0.003, 22);
   one_d.h[7] = real(0.2);
   check_all(one_d, one_d, true);
+}
+
+TEST_CASE("one builder reused while the lists grow and shrink gives the lists of a fresh builder") {
+  // The builder writes each block into a region sized from its previous count and closes the regions up in
+  // place; a block with more than 25 % more pairs spills and the list is assembled anew. Every build must
+  // equal, entry by entry and in order, what a fresh builder (which counts first) produces, and brute force.
+  auto par = engine::make_parallel(engine::backend_kind::openmp, test::test_threads());
+  systems::neighbour_builder reused;
+  engine::neighbour_list nl;
+  for (double scale : {1.0, 1.6, 0.7, 2.5, 1.0}) {
+    CAPTURE(scale);
+    auto c = random_cloud(3000, 2, 0.004, 0.02, 11);
+    for (auto& h : c.h) h = static_cast<real>(h * scale);
+    reused.build(*par, c.view(), c.view(), search_criterion::symmetric, real(2), true, nl);
+    systems::neighbour_builder fresh;
+    engine::neighbour_list ref;
+    fresh.build(*par, c.view(), c.view(), search_criterion::symmetric, real(2), true, ref);
+    CHECK(nl.offset == ref.offset);
+    CHECK(nl.index == ref.index);
+    CHECK(listed(nl) == brute(c, c, search_criterion::symmetric, real(2), true));
+  }
 }
