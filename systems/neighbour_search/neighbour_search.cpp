@@ -123,8 +123,8 @@ void neighbour_builder::build(engine::parallel& par, const point_cloud& src, con
       const std::size_t prev = block_used_[b];
       region_[b + 1] = region_[b] + prev + prev / 4 + 256;
     }
-    out.index.clear();
-    out.index.resize(region_[nblocks]);
+    // Only growth is zero-filled: the list keeps its size (and capacity) from the last build.
+    if (out.index.size() < region_[nblocks]) out.index.resize(region_[nblocks]);
   };
   if (!fresh_counts_) {
     counted = true;
@@ -242,8 +242,8 @@ void neighbour_builder::build(engine::parallel& par, const point_cloud& src, con
   // (more than 25 % more pairs than at the last build) makes this one build assemble a new list instead.
   const bool spilled = std::any_of(spill_.begin(), spill_.begin() + static_cast<std::ptrdiff_t>(nblocks),
                                    [](const auto& v) { return !v.empty(); });
-  std::vector<std::uint32_t> fresh;
-  if (spilled) fresh.resize(out.offset[n]);
+  auto& fresh = fresh_;  // kept between builds (the previous list's buffer after a swap): no allocation once warm
+  if (spilled) fresh.resize(std::max<std::size_t>(fresh.size(), out.offset[n]));
   std::uint32_t* dst = spilled ? fresh.data() : out.index.data();
   std::size_t pos = 0;
   for (std::size_t b = 0; b < nblocks; ++b) {
@@ -254,7 +254,7 @@ void neighbour_builder::build(engine::parallel& par, const point_cloud& src, con
     pos += in_region;
     std::copy(spill.begin(), spill.end(), dst + pos);
     pos += spill.size();
-    if (!spill.empty()) std::vector<std::uint32_t>().swap(spill);
+    spill.clear();
   }
   if (spilled) out.index.swap(fresh);
   out.index.resize(pos);
