@@ -17,6 +17,7 @@
 #include "components/neighbours.hpp"
 #include "engine/error.hpp"
 #include "engine/neighbour_list.hpp"
+#include "engine/simd.hpp"
 #include "engine/real.hpp"
 #include "systems/plugins/plugin_list.hpp"
 #include "systems/solver/simulation.hpp"
@@ -37,6 +38,7 @@ struct result {
   double peak_rss_per_particle;  // that over the fluid particles at the end
   double pairs_per_particle;   // fluid-fluid list entries per fluid particle, averaged over the steps
   double all_pairs_per_particle;  // every list (fluid, walls, bed, buffers) per fluid particle
+  double lane_fill;            // fluid-fluid entries over the lanes of the lane-width blocks the SIMD passes read
   std::map<std::string, double> groups;  // R, C, A, other seconds
   std::vector<engine::system_timing> systems;
   double step_total;
@@ -102,13 +104,18 @@ int run_case_benchmark(const case_benchmark_options& o) {
       auto more = [&] {
         return o.to > 0 ? sim.world().clock().time < o.to * (1 - 1e-12) : steps < o.steps;
       };
-      double ff_pairs = 0;
+      double ff_pairs = 0, ff_lanes = 0;
       namespace nb = components::neighbours;
       while (more()) {
         particle_steps += sim.fluid_count();
         sim.step(o.to > 0 ? o.to : far);
         ++steps;
-        ff_pairs += static_cast<double>(sim.world().get<engine::neighbour_list>(nb::fluid_fluid).pairs());
+        const auto& ff = sim.world().get<engine::neighbour_list>(nb::fluid_fluid);
+        ff_pairs += static_cast<double>(ff.pairs());
+        std::size_t blocks = 0;
+        for (std::size_t i = 0; i < ff.sources(); ++i)
+          blocks += (ff.offset[i + 1] - ff.offset[i] + engine::lanes - 1) / engine::lanes;
+        ff_lanes += static_cast<double>(blocks * engine::lanes);
       }
       const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       result r;
@@ -126,6 +133,7 @@ int run_case_benchmark(const case_benchmark_options& o) {
       r.peak_rss_per_particle = r.peak_rss_bytes / static_cast<double>(sim.fluid_count());
       const double mean_particles = steps ? static_cast<double>(particle_steps) / steps : 1.0;
       r.pairs_per_particle = steps ? ff_pairs / steps / mean_particles : 0.0;
+      r.lane_fill = ff_lanes > 0 ? ff_pairs / ff_lanes : 0.0;
       auto pc = c.find("neighbour_pairs");
       r.all_pairs_per_particle = pc == c.end() || pc->second.reports == 0
                                      ? 0.0
@@ -140,10 +148,10 @@ int run_case_benchmark(const case_benchmark_options& o) {
                   cfg.name.c_str(), r.backend.c_str(), t, n0, steps, wall, r.pss, r.newton_per_step,
                   r.newton_per_step / static_cast<double>(n0), r.bytes_per_particle);
       std::printf("   memory: peak resident (OS) %.1f MiB = %.0f bytes/particle%s; accounted %.0f bytes/particle; "
-                  "pairs per particle: %.1f fluid-fluid, %.1f all lists\n",
+                  "pairs per particle: %.1f fluid-fluid, %.1f all lists; SIMD lane fill %.0f %% of %zu lanes\n",
                   r.peak_rss_bytes / (1024.0 * 1024.0), r.peak_rss_bytes / static_cast<double>(sim.fluid_count()),
                   peak_reset ? "" : " (peak of the whole process)", r.bytes_per_particle, r.pairs_per_particle,
-                  r.all_pairs_per_particle);
+                  r.all_pairs_per_particle, 100 * r.lane_fill, engine::lanes);
       std::printf("%s", sim.profiler().table().c_str());
       results.push_back(std::move(r));
     }
@@ -169,7 +177,8 @@ int run_case_benchmark(const case_benchmark_options& o) {
        << ",\"bytes_per_particle\":" << r.bytes_per_particle << ",\"peak_rss_bytes\":" << r.peak_rss_bytes
        << ",\"peak_rss_bytes_per_particle\":" << r.peak_rss_per_particle
        << ",\"pairs_per_particle\":" << r.pairs_per_particle
-       << ",\"all_pairs_per_particle\":" << r.all_pairs_per_particle << ",\"speed_up\":" << sp
+       << ",\"all_pairs_per_particle\":" << r.all_pairs_per_particle << ",\"simd_lanes\":" << engine::lanes
+       << ",\"simd_lane_fill\":" << r.lane_fill << ",\"speed_up\":" << sp
        << ",\"parallel_efficiency\":" << eff << ",\"R_seconds\":" << r.groups.at("R")
        << ",\"C_seconds\":" << r.groups.at("C") << ",\"A_seconds\":" << r.groups.at("A")
        << ",\"other_seconds\":" << r.groups.at("other") << ",\"step_seconds\":" << r.step_total << ",\"systems\":[";
