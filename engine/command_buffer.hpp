@@ -27,6 +27,13 @@ class command_buffer {
   /// Creates a particle in `set` at the next barrier: a copy of live particle `template_id` when given
   /// (every column copied), otherwise value-initialised; then `init` sets its columns.
   void spawn(const std::string& set, init_fn init, const particle_id_t* template_id = nullptr);
+  /// As spawn, with the new particle's id given: the store's next id is raised to `id` first (ids skipped stay
+  /// unused), and it is an error if the store has already issued `id` (std::logic_error at apply). Over MPI the
+  /// ids of a step's creations are numbered over every rank, so that they do not depend on the rank count.
+  void spawn_with_id(const std::string& set, init_fn init, const particle_id_t* template_id, particle_id_t id);
+  /// Raises `set`'s next id to `id` (particle_store::reserve_ids_below) at the next barrier, in order with the
+  /// creations: a rank that creates fewer particles of the step than others still issues the same ids next.
+  void reserve_ids(const std::string& set, particle_id_t id);
   /// Pending commands.
   std::size_t size() const;
   /// Applies and clears every command: creations first (in push order), then deletions.
@@ -39,6 +46,8 @@ class command_buffer {
     init_fn init;
     bool from_template;
     particle_id_t template_id;
+    enum class id_kind { next, given, reserve_only } ids = id_kind::next;
+    particle_id_t id = 0;  // the given id, or the id to reserve below
   };
   mutable std::mutex mutex_;
   std::vector<spawn_cmd> spawns_;

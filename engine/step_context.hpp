@@ -79,6 +79,9 @@ class step_context {
   /// Rows of a set this rank computes: its own, before the halo copies of a distributed run (= size() on one
   /// rank). Pair passes loop over these and read every row as a neighbour.
   std::size_t owned(std::string_view set) { return world_.has_set(set) ? world_.set(set).owned() : 0; }
+  /// The id a set issues next (always allowed: ids are only issued at barriers); lets a system number the
+  /// particles it asks the command buffer to create.
+  particle_id_t next_id(std::string_view set) { return world_.set(set).next_id(); }
   /// Structural epoch of a set (always allowed: it only changes at barriers); lets systems cache per-set data.
   std::uint64_t epoch(std::string_view set) { return world_.set(set).epoch(); }
   /// Whether a set exists.

@@ -3,6 +3,8 @@
 
 #include "engine/world.hpp"
 
+#include <stdexcept>
+
 namespace swsph::engine {
 
 particle_store& world::add_set(const std::string& name) {
@@ -36,6 +38,18 @@ void command_buffer::spawn(const std::string& set, init_fn init, const particle_
   spawns_.push_back({set, std::move(init), template_id != nullptr, template_id ? *template_id : 0});
 }
 
+void command_buffer::spawn_with_id(const std::string& set, init_fn init, const particle_id_t* template_id,
+                                   particle_id_t id) {
+  std::lock_guard lock(mutex_);
+  spawns_.push_back({set, std::move(init), template_id != nullptr, template_id ? *template_id : 0,
+                     spawn_cmd::id_kind::given, id});
+}
+
+void command_buffer::reserve_ids(const std::string& set, particle_id_t id) {
+  std::lock_guard lock(mutex_);
+  spawns_.push_back({set, {}, false, 0, spawn_cmd::id_kind::reserve_only, id});
+}
+
 std::size_t command_buffer::size() const {
   std::lock_guard lock(mutex_);
   return spawns_.size() + deletions_.size();
@@ -46,6 +60,13 @@ std::pair<std::size_t, std::size_t> command_buffer::apply(world& w) {
   std::size_t created = 0, deleted = 0;
   for (auto& s : spawns_) {
     auto& store = w.set(s.set);
+    if (s.ids != spawn_cmd::id_kind::next) {
+      if (store.next_id() > s.id && s.ids == spawn_cmd::id_kind::given)
+        throw std::logic_error("command_buffer: set '" + s.set + "' has issued id " + std::to_string(s.id) +
+                               " already (next id " + std::to_string(store.next_id()) + ")");
+      store.reserve_ids_below(s.id);
+      if (s.ids == spawn_cmd::id_kind::reserve_only) continue;
+    }
     const std::size_t row = s.from_template ? store.clone_row(store.index_of(s.template_id)) : store.append(1);
     if (s.init) s.init(store, row);
     ++created;

@@ -12,8 +12,10 @@
 #include "components/shallow_water.hpp"
 #include "engine/binary_io.hpp"
 #include "engine/cell_grid.hpp"
+#include "engine/halo_exchange.hpp"
 #include "engine/step_context.hpp"
 #include "engine/world.hpp"
+#include "systems/boundaries/open_boundary_records.hpp"
 #include "systems/commands/lost_fluid.hpp"
 #include "systems/setup/initial_particles.hpp"
 #include "systems/solver/solver_settings.hpp"
@@ -25,10 +27,7 @@ using namespace components;
 namespace {
 const std::string ob_set(sets::open_boundary);
 
-/// The state a particle carries across the boundary.
-struct carried {
-  real x, y, u, v, hu, hv, m, d, h, d0, h0;
-};
+using carried = carried_state;
 
 /// Writes the carried state into row r of a fluid or buffer store (ρ = ρw d).
 void put_carried(engine::particle_store& s, std::size_t r, const carried& c, real rho_w) {
@@ -56,6 +55,7 @@ void open_boundary_exchange::declare(engine::access& a) const {
   a.read<open_boundary_index>(ob_set);
   a.read_resource(open_boundaries_resource).read_resource(settings_resource);
   a.write_resource(open_boundary_flux_resource).write_resource(lost_fluid_resource);
+  if (distributed_) a.read_resource(engine::distributed_resource);
 }
 
 void open_boundary_exchange::attach(engine::world& w) {
@@ -74,7 +74,6 @@ void open_boundary_exchange::run(engine::step_context& ctx) {
   const auto& obs = ctx.read_resource<std::vector<open_boundary_config>>(open_boundaries_resource);
   const auto& st = ctx.read_resource<solver_settings>(settings_resource);
   auto& flux = ctx.write_resource<open_boundary_flux>(open_boundary_flux_resource);
-  const auto entered0 = flux.entered, left0 = flux.left;
   struct columns {
     std::span<const real> x, y, u, v, hu, hv, m, d, h, d0, h0;
     std::span<const engine::particle_id_t> id;
@@ -92,12 +91,17 @@ void open_boundary_exchange::run(engine::step_context& ctx) {
   std::vector<boundary_frame> frames;
   for (const auto& b : obs) frames.emplace_back(b);
   const std::size_t nb = obs.size();
+  // Owned rows only (a distributed run has no halo rows here; its plug-ins' halo copy comes later).
+  const std::size_t nf = ctx.owned("fluid");
+  engine::communicator* comm =
+      distributed_ ? ctx.read_resource<engine::distributed_run>(engine::distributed_resource).comm : nullptr;
+  const int me = comm ? comm->rank() : 0;
 
   // Fluid: 0 stays, 1 + b leaves through boundary b, `outside` leaves the domain box.
   constexpr std::uint32_t outside = UINT32_MAX;
-  flag_.assign(f.x.size(), 0);
+  flag_.assign(nf, 0);
   // A particle past a boundary left through it even if the same step also took it out of the box.
-  engine::parallel_for(ctx.par(), f.x.size(), [&](std::size_t i) {
+  engine::parallel_for(ctx.par(), nf, [&](std::size_t i) {
     for (std::size_t b = 0; b < nb; ++b)
       if (frames[b].xi(f.x[i], f.y[i]) < 0 && frames[b].lateral(frames[b].zeta(f.x[i], f.y[i]))) {
         flag_[i] = static_cast<std::uint32_t>(1 + b);
@@ -128,12 +132,20 @@ void open_boundary_exchange::run(engine::step_context& ctx) {
   double dmin_max = 0;
   for (const auto& b : obs) dmin_max = std::max(dmin_max, b.min_distance);
   grid_.build(o.x, o.y, static_cast<real>(dmin_max), ctx.par(), "set 'open_boundary'");
-  // Close pairs: the later one in index order goes.
-  for (std::size_t k = 0; k < o.x.size(); ++k) {
+  // The buffer particles in the order the decisions below take them: by row, or with the canonical order by id
+  // (so the answer does not depend on the buffer store's order either).
+  buffer_order_.resize(o.x.size());
+  for (std::uint32_t k = 0; k < buffer_order_.size(); ++k) buffer_order_[k] = k;
+  if (canonical_)
+    std::sort(buffer_order_.begin(), buffer_order_.end(), [&](std::uint32_t a, std::uint32_t b) { return o.id[a] < o.id[b]; });
+  buffer_rank_.resize(o.x.size());
+  for (std::uint32_t q = 0; q < buffer_order_.size(); ++q) buffer_rank_[buffer_order_[q]] = q;
+  // Close pairs: the later one in that order goes.
+  for (const std::uint32_t k : buffer_order_) {
     if (!alive[k]) continue;
     const real dmin = static_cast<real>(obs[ok[k]].min_distance);
     grid_.for_each_candidate(o.x[k], o.y[k], [&](std::uint32_t l) {
-      if (l <= k || !alive[l] || ok[l] != ok[k]) return;
+      if (buffer_rank_[l] <= buffer_rank_[k] || !alive[l] || ok[l] != ok[k]) return;
       const real dx = o.x[k] - o.x[l], dy = o.y[k] - o.y[l];
       if (dx * dx + dy * dy < dmin * dmin) destroy_buffer(l);
     });
@@ -158,42 +170,54 @@ void open_boundary_exchange::run(engine::step_context& ctx) {
   // Fluid within 4Δ_k of a boundary, binned in cells of the largest 4Δ_k: a nearest neighbour found in the
   // 3x3 block within one cell is the nearest of all; otherwise every candidate is scanned.
   near_fluid_.clear();
-  near_x_.clear();
-  near_y_.clear();
   double reach = 0;
   for (const auto& b : obs) reach = std::max(reach, 4 * b.spacing);
-  for (std::uint32_t i = 0; i < f.x.size(); ++i)
+  for (std::uint32_t i = 0; i < nf; ++i)
     if (flag_[i] == 0)
       for (std::size_t b = 0; b < nb; ++b) {
         const double xi = frames[b].xi(f.x[i], f.y[i]);
         if (xi < 4 * obs[b].spacing) {
-          near_fluid_.push_back(i);
-          near_x_.push_back(f.x[i]);
-          near_y_.push_back(f.y[i]);
+          near_fluid_.push_back({f.id[i], f.x[i], f.y[i], me});
           break;
         }
       }
+  order_records(near_fluid_, canonical_, comm);  // over MPI every rank's, in id order
+  near_x_.clear();
+  near_y_.clear();
+  for (const auto& n : near_fluid_) {
+    near_x_.push_back(n.x);
+    near_y_.push_back(n.y);
+  }
   fluid_grid_.build(near_x_, near_y_, static_cast<real>(reach), ctx.par(), "fluid near open boundaries");
   const real cell2 = fluid_grid_.cell_size() * fluid_grid_.cell_size();
-  for (std::size_t k = 0; k < o.x.size(); ++k) {
+  // Over MPI the j-th new fluid particle of the step (buffer order, the same on every rank) takes the id
+  // base + j, base the next id before the step, as one rank issues them; the owner of its template creates it.
+  engine::particle_id_t base = 0, issued = 0;
+  if (comm) {
+    std::uint64_t crossing = 0;
+    for (std::size_t k = 0; k < o.x.size(); ++k) crossing += alive[k] && frames[ok[k]].xi(o.x[k], o.y[k]) > 0;
+    if (crossing) base = comm->max(static_cast<std::uint64_t>(ctx.next_id("fluid")));
+  }
+  std::uint64_t created_here = 0;
+  for (const std::uint32_t k : buffer_order_) {
     if (!alive[k]) continue;
     const auto& b = obs[ok[k]];
     const auto& fr = frames[ok[k]];
     if (!(fr.xi(o.x[k], o.y[k]) > 0)) continue;
     const carried c = o.at(k);
-    // Nearest fluid particle: the template of the new one's other columns.
-    std::size_t best = f.x.size();
+    // Nearest fluid particle: the template of the new one's other columns (ties: the earlier in the list, i.e.
+    // the lower row, or with the canonical order the lower id).
+    std::size_t best = near_fluid_.size();
     real best_r2 = 0;
     auto consider = [&](std::uint32_t k2) {
-      const std::uint32_t i = near_fluid_[k2];
-      const real dx = f.x[i] - c.x, dy = f.y[i] - c.y, r2 = dx * dx + dy * dy;
-      if (best == f.x.size() || r2 < best_r2 || (r2 == best_r2 && i < best)) {
-        best = i;
+      const real dx = near_fluid_[k2].x - c.x, dy = near_fluid_[k2].y - c.y, r2 = dx * dx + dy * dy;
+      if (best == near_fluid_.size() || r2 < best_r2 || (r2 == best_r2 && k2 < best)) {
+        best = k2;
         best_r2 = r2;
       }
     };
     fluid_grid_.for_each_candidate(c.x, c.y, consider);
-    if (best == f.x.size() || best_r2 > cell2)
+    if (best == near_fluid_.size() || best_r2 > cell2)
       for (std::uint32_t k2 = 0; k2 < near_fluid_.size(); ++k2) consider(k2);
     carried cf = o.at(k);
     cf.d0 = cf.d;  // the fluid's reference state is the one it enters with
@@ -212,12 +236,16 @@ void open_boundary_exchange::run(engine::step_context& ctx) {
       s.get<step_start_x>()[r] = c.x;  // it starts its life here: no path to check
       s.get<step_start_y>()[r] = c.y;
     };
-    if (best < f.x.size()) {
-      const engine::particle_id_t tid = f.id[best];
-      cmd.spawn("fluid", init_fluid, &tid);
-    } else {
-      cmd.spawn("fluid", init_fluid);
+    const bool templated = best < near_fluid_.size();
+    const engine::particle_id_t tid = templated ? near_fluid_[best].id : 0;
+    if (!comm) {
+      cmd.spawn("fluid", init_fluid, templated ? &tid : nullptr);
+      ++created_here;
+    } else if ((templated ? near_fluid_[best].rank : 0) == me) {
+      cmd.spawn_with_id("fluid", init_fluid, templated ? &tid : nullptr, base + issued);
+      ++created_here;
     }
+    ++issued;
     flux.inflow_mass += static_cast<double>(c.m);
     ++flux.entered;
     destroy_buffer(k);
@@ -232,8 +260,13 @@ void open_boundary_exchange::run(engine::step_context& ctx) {
     }
   }
 
-  // Fluid → buffer (or removed).
-  for (std::size_t i = 0; i < f.x.size(); ++i) {
+  if (comm && issued) cmd.reserve_ids("fluid", base + issued);
+
+  // Fluid → buffer (or removed): the owner removes its particles; those that leave through a boundary are then
+  // listed (over MPI every rank's, in id order) and every rank adds the same buffer particles and tallies.
+  leaving_.clear();
+  std::uint64_t removed_here = 0;
+  for (std::size_t i = 0; i < nf; ++i) {
     if (flag_[i] == 0) continue;
     cmd.destroy("fluid", f.id[i]);
     if (flag_[i] == outside) {  // out of the box away from every open boundary: water lost
@@ -242,11 +275,16 @@ void open_boundary_exchange::run(engine::step_context& ctx) {
       ++gone.particles;
       continue;
     }
-    flux.outflow_mass += static_cast<double>(f.m[i]);
+    leaving_.push_back({f.id[i], static_cast<std::uint32_t>(flag_[i] - 1u), f.at(i)});
+    ++removed_here;
+  }
+  order_records(leaving_, canonical_, comm);
+  for (const auto& l : leaving_) {
+    flux.outflow_mass += static_cast<double>(l.c.m);
     ++flux.left;
-    const std::uint32_t bi = flag_[i] - 1u;
+    const std::uint32_t bi = l.boundary;
     const auto& b = obs[bi];
-    carried c = f.at(i);
+    carried c = l.c;
     c.d0 = c.d;  // the buffer's fallback depth is the last one it had
     if (frames[bi].xi(c.x, c.y) < -2 * b.spacing || buffer_near(c.x, c.y, static_cast<real>(b.min_distance), o.x.size()))
       continue;
@@ -258,8 +296,9 @@ void open_boundary_exchange::run(engine::step_context& ctx) {
     });
     created.emplace_back(c.x, c.y);
   }
-  ctx.report("open_boundary_entered", static_cast<double>(flux.entered - entered0));
-  ctx.report("open_boundary_left", static_cast<double>(flux.left - left0));
+  // This rank's share (the profiler's totals are summed over the ranks; the tally is every rank's).
+  ctx.report("open_boundary_entered", static_cast<double>(created_here));
+  ctx.report("open_boundary_left", static_cast<double>(removed_here));
 }
 
 }  // namespace swsph::systems

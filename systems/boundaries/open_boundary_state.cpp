@@ -11,8 +11,10 @@
 #include "components/particle.hpp"
 #include "components/shallow_water.hpp"
 #include "engine/cell_grid.hpp"
+#include "engine/halo_exchange.hpp"
 #include "engine/step_context.hpp"
 #include "systems/boundaries/open_boundary_frame.hpp"
+#include "systems/boundaries/open_boundary_records.hpp"
 #include "systems/kernels/kernels.hpp"
 #include "systems/solver/solver_settings.hpp"
 
@@ -93,6 +95,8 @@ void open_boundary_state::declare(engine::access& a) const {
   a.write<half_velocity_y>(ob_set).write<depth>(ob_set).write<density>(ob_set).write<mass>(ob_set);
   a.write<reference_depth>(ob_set);
   a.read_resource(settings_resource).read_resource(open_boundaries_resource);
+  if (canonical_) a.read<engine::particle_id>("fluid");
+  if (distributed_) a.read_resource(engine::distributed_resource);
 }
 
 void open_boundary_state::run(engine::step_context& ctx) {
@@ -130,22 +134,28 @@ void open_boundary_state::run(engine::step_context& ctx) {
   // in cells of side `reach` so each buffer particle visits its 3x3 block only.
   std::vector<boundary_frame> frames;
   for (const auto& b : obs) frames.emplace_back(b);
-  flag_.assign(fx.size(), 0);
+  // Owned rows only: over MPI the halo rows of the last search are still there (their owners list them).
+  const std::size_t nf = ctx.owned("fluid");
+  flag_.assign(nf, 0);
   for (const auto& fr : frames) {
-    engine::parallel_for(ctx.par(), fx.size(), [&](std::size_t i) {
+    engine::parallel_for(ctx.par(), nf, [&](std::size_t i) {
       const double xi = fr.xi(fx[i], fy[i]), z = fr.zeta(fx[i], fy[i]);
       if (xi < reach && xi > -reach && z > -reach && z < fr.length + reach) flag_[i] = 1;
     });
   }
   near_.clear();
+  const auto fid = canonical_ ? ctx.read<engine::particle_id>("fluid") : std::span<const engine::particle_id_t>{};
+  for (std::uint32_t i = 0; i < nf; ++i)
+    if (flag_[i])
+      near_.push_back({canonical_ ? fid[i] : i, fx[i], fy[i], fu[i], fv[i], fhu[i], fhv[i], fm[i], frho[i], fd[i]});
+  order_records(near_, canonical_,
+                distributed_ ? ctx.read_resource<engine::distributed_run>(engine::distributed_resource).comm : nullptr);
   near_x_.clear();
   near_y_.clear();
-  for (std::uint32_t i = 0; i < fx.size(); ++i)
-    if (flag_[i]) {
-      near_.push_back(i);
-      near_x_.push_back(fx[i]);
-      near_y_.push_back(fy[i]);
-    }
+  for (const auto& n : near_) {
+    near_x_.push_back(n.x);
+    near_y_.push_back(n.y);
+  }
   grid_.build(near_x_, near_y_, static_cast<real>(reach), ctx.par(), "fluid near open boundaries");
   with_kernel(st.kernel, [&](auto kern) {
     engine::parallel_for(ctx.par(), ox.size(), [&](std::size_t o) {
@@ -154,17 +164,17 @@ void open_boundary_state::run(engine::step_context& ctx) {
       const real ho = 2 * oh[o], r2max = kappa * kappa * ho * ho;
       double sw = 0, sd = 0, su = 0, sv = 0, shu = 0, shv = 0;
       grid_.for_each_candidate(ox[o], oy[o], [&](std::uint32_t k) {
-        const std::uint32_t j = near_[k];
-        const real dx = ox[o] - fx[j], dy = oy[o] - fy[j];
+        const near_fluid& j = near_[k];
+        const real dx = ox[o] - j.x, dy = oy[o] - j.y;
         const real r2 = dx * dx + dy * dy;
         if (r2 >= r2max || r2 < real(1e-18)) return;
-        const double w = fm[j] / frho[j] * kern.w(std::sqrt(r2), ho, st.dim);
+        const double w = j.m / j.rho * kern.w(std::sqrt(r2), ho, st.dim);
         sw += w;
-        sd += w * fd[j];
-        su += w * fu[j];
-        sv += w * fv[j];
-        shu += w * fhu[j];
-        shv += w * fhv[j];
+        sd += w * j.d;
+        su += w * j.u;
+        sv += w * j.v;
+        shu += w * j.hu;
+        shv += w * j.hv;
       });
       interior_state in;
       if (sw > 0) {

@@ -27,10 +27,15 @@
 /// updates them, so the buffer's density contribution disagrees with its depth); the interpolation radius is
 /// not truncated by a cell stencil. Without interior fluid within reach the depth is d_bc if given, else the
 /// buffer's last valid depth (an inflow into a dry region needs a depth).
+/// Order (open_boundary_records.hpp): the fluid near the boundaries is read as records; with the canonical order
+/// (a distributed run: every rank's, gathered) they are in id order, so the Shepard sums take the same terms in
+/// the same order on any rank count and store order, and every rank computes the replicated buffer set's state
+/// with the bits one rank computes. Reads engine/distributed and fluid/particle_id then.
 
 #include <vector>
 
 #include "engine/cell_grid.hpp"
+#include "engine/particle_store.hpp"
 #include "engine/real.hpp"
 #include "engine/system.hpp"
 #include "systems/setup/case_file.hpp"
@@ -60,13 +65,23 @@ buffer_state boundary_condition(const open_boundary_config& b, double t, const i
 /// The buffer-state system.
 class open_boundary_state final : public engine::system {
  public:
+  /// `canonical`: the fluid near the boundaries in id order; `distributed` (several MPI ranks, canonical too):
+  /// gathered from every rank first.
+  explicit open_boundary_state(bool canonical = false, bool distributed = false)
+      : canonical_(canonical || distributed), distributed_(distributed) {}
   std::string name() const override { return "open_boundary_state"; }
   engine::phase phase() const override { return engine::phase::prepare; }
   void declare(engine::access& a) const override;
   void run(engine::step_context& ctx) override;
 
  private:
-  std::vector<std::uint32_t> near_;  // fluid particles within reach of a boundary
+  /// A fluid particle within reach of a boundary: what the Shepard sums read.
+  struct near_fluid {
+    engine::particle_id_t id;
+    real x, y, u, v, hu, hv, m, rho, d;
+  };
+  bool canonical_, distributed_;
+  std::vector<near_fluid> near_;     // fluid particles within reach of a boundary
   std::vector<real> near_x_, near_y_;
   std::vector<std::uint8_t> flag_;
   engine::cell_grid grid_;           // near_ binned by the interpolation reach

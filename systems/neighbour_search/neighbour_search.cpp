@@ -383,7 +383,7 @@ void neighbour_search::declare(engine::access& a) const {
   for (const auto& t : targets_) {
     a.read<position_x>(t.set).read<position_y>(t.set);
     if (t.criterion != search_criterion::source_h) a.read<smoothing_length>(t.set);
-    if (canonical_ && t.set == source_) a.read<engine::particle_id>(t.set);
+    if (canonical_ && (t.set == source_ || t.moving)) a.read<engine::particle_id>(t.set);
     a.write_resource(t.resource);
   }
   if (skin_ != 1) a.write<search_smoothing_length>(source_);
@@ -421,7 +421,9 @@ void neighbour_search::run(engine::step_context& ctx) {
     auto& list = ctx.write_resource<engine::neighbour_list>(t.resource);
     const bool same = t.set == source_;
     if (same) tgt = all;  // the source's own h (the predicted one, with predict_dim)
-    if (canonical_ && same) tgt.key = ctx.read<engine::particle_id>(t.set);  // canonical order
+    // Canonical order: the fluid's and a moving set's (the buffer's) lists by id; a moving set is replicated
+    // over MPI, but the grid's order of its candidates follows the cells, sized by this rank's largest h.
+    if (canonical_ && (same || t.moving)) tgt.key = ctx.read<engine::particle_id>(t.set);
     const real skin_t = same ? skin_ : real(1);
     // Static sets (walls, bed) keep their grid between steps, cached by structural epoch.
     const std::uint64_t epoch = ctx.epoch(t.set);

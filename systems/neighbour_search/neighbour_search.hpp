@@ -24,8 +24,10 @@
 /// coincident distinct particles are kept. Lists are built in parallel per fixed block of sources
 /// and are identical (including order) under every backend and thread count.
 /// Canonical order (`canonical`, the case's numerics.canonical_order, always on over several MPI ranks):
-/// each list against the fluid set is sorted by the neighbours' stable ids (lists against a static set, walls
-/// and bed, replicated and sorted alike everywhere, are in row order anyway), so every pair pass sums a
+/// each list against the fluid set or a moving set (the open-boundary buffer, replicated over MPI: its
+/// candidates' grid order follows cells sized by the sources' largest h, which differs between ranks) is sorted
+/// by the neighbours' stable ids (lists against a static set, walls and bed, replicated and sorted alike
+/// everywhere, are in row order anyway), so every pair pass sums a
 /// particle's neighbours in an order that does not depend on the store's order (which the cell sort,
 /// structural changes and, over MPI, the ranks' shares change): the same bits for any store order. Off, the
 /// fluid lists keep the grid's order (round-off then follows the store's order).

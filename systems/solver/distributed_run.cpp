@@ -114,7 +114,6 @@ std::vector<std::pair<double, double>> simulation::global_block_maxima(std::vect
 void simulation::check_distributable() const {
   if (!distributed()) return;
   const std::string why = " is not supported on more than one MPI rank yet (run it on one rank)";
-  if (has_open_boundaries()) throw engine::input_error(case_.path + ": open boundaries ([[open_boundary]])" + why);
   for (const auto& name : case_.plugins)
     if (!registry_.find_plugin(name).distributed)
       throw engine::input_error(case_.path + ": plug-in '" + name + "' (plugins = [...])" + why);

@@ -122,13 +122,16 @@ void register_solver_systems(engine::system_registry& r) {
   r.add({"wall_crossing_check", "counts fluid particles whose step crossed a wall (must stay 0)", "builtin",
          [](const engine::parameters&) { return std::make_unique<wall_crossing_check>(); }});
   r.add({"open_boundary_state", "buffer states from the interior and the inflow/outflow conditions (§16.2)",
-         "builtin", [](const engine::parameters&) { return std::make_unique<open_boundary_state>(); }});
+         "builtin", [](const engine::parameters& p) {
+           return std::make_unique<open_boundary_state>(flag(p, "canonical_order"), flag(p, "distributed"));
+         }});
   r.add({"open_boundary_motion", "buffer particles drift along the boundary normal (§16.3)", "builtin",
          [](const engine::parameters&) { return std::make_unique<open_boundary_motion>(); }});
   r.add({"open_boundary_exchange", "fluid <-> buffer conversion, creation, deletion, mass tally (§16.4)",
          "builtin", [](const engine::parameters& p) {
            auto e = std::make_unique<open_boundary_exchange>(p.number("x_min", 0), p.number("x_max", 0),
-                                                             p.number("y_min", 0), p.number("y_max", 0));
+                                                             p.number("y_min", 0), p.number("y_max", 0),
+                                                             flag(p, "canonical_order"), flag(p, "distributed"));
            if (p.integer("flat_bed", 0))
              e->set_flat_bed(p.number("flat_bed_elevation", 0), p.number("flat_bed_manning", 0));
            return e;

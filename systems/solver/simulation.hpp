@@ -69,12 +69,12 @@ class simulation {
   void set_communicator(engine::communicator& comm) { comm_ = &comm; }
   /// Whether the run is spread over several ranks: each rank's fluid set holds the particles it owns (plus,
   /// between the halo build and the halo drop of a step, halo copies of its neighbours'); the wall, bed and
-  /// buffer sets are replicated.
+  /// buffer sets are replicated (every rank makes the same buffer changes: open_boundary_exchange.hpp).
   bool distributed() const { return comm_->size() > 1; }
   /// The ranks of the run.
   engine::communicator& comm() { return *comm_; }
   /// Throws input_error naming the first feature of the case that a distributed run does not support yet
-  /// (open boundaries, plug-ins); nothing on one rank.
+  /// (plug-ins not marked for MPI); nothing on one rank.
   void check_distributable() const;
   /// Generates particles and runs the initialisation pass. Throws input_error for an impossible case. A
   /// distributed run builds the whole (deterministic) set-up on every rank and keeps each rank's part.

@@ -172,3 +172,12 @@ add_test(NAME case_dbdb_store_order COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURREN
          --second-set numerics.sort_every=0
          --second-set numerics.sort_displacement=0 --second-set numerics.sort_new_fraction=1)
 set_tests_properties(case_dbdb_store_order PROPERTIES PROCESSORS 2 TIMEOUT 300)
+# The same with open boundaries (buffer lists, the buffer states' sums, the new fluid's templates, the leaving
+# fluid and the buffer's own decisions in id order): the uniform channel for 0.5 s, about 120 particles in and out
+# at each end, the fluid and the buffer sets cell-sorted every step against never.
+add_test(NAME case_channel_uniform_store_order COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/run_same_answer.py -
+         $<TARGET_FILE:swsph> ${CASES}/channel_uniform/case.toml ${CMAKE_CURRENT_BINARY_DIR}/channel_uniform_store_order 1
+         --set time.end=0.5 --set time.output_interval=0.25 --set output.columns=[] --set numerics.canonical_order=true
+         --set numerics.sort_every=1 --second-set numerics.sort_every=0
+         --second-set numerics.sort_displacement=0 --second-set numerics.sort_new_fraction=1)
+set_tests_properties(case_channel_uniform_store_order PROPERTIES PROCESSORS 2 TIMEOUT 300)

@@ -12,8 +12,9 @@ refuses) and with the text of each --append FILE after it (e.g. a [merging] tabl
   * every particles_NNNN.csv: the same frames, and the same rows to the last digit once sorted by particle_id
     (the CSV holds the shortest text that reads back as each stored value: equal text is equal bits);
   * mass_balance.csv byte for byte (the total mass is summed in id order on any rank count);
-  * gauges.csv to 1e-12 of each column's largest magnitude (a gauge's Shepard sum runs over the particles in
-    store order, which differs between the runs: round-off only);
+  * gauges.csv to 1e-12 of each column's largest magnitude, a gauge's two velocity components the larger of
+    theirs (a gauge's Shepard sum runs over the particles in store order, which differs between the runs:
+    round-off only);
   * metrics.json, every value but wall_seconds, to 1e-9 (it is written with 10 significant digits).
 Exit 0 when all agree, 1 with the first difference otherwise.
 """
@@ -72,6 +73,12 @@ def close_tables(a, b, what):
         fail("%s: header or row count differs (%d vs %d rows)" % (what, len(ra), len(rb)))
     cols = len(ra[0])
     scale = [max(abs(float(r[c])) for r in ra[1:] + rb[1:]) or 1.0 for c in range(cols)]
+    # A velocity component's round-off follows the speed: the components NAME_u and NAME_v of a gauge share the
+    # larger scale (in a 1-D channel the cross velocity v cancels to ~1e-17, a scale of round-off alone).
+    for c, name in enumerate(ra[0]):
+        if name.endswith("_u") and name[:-2] + "_v" in ra[0]:
+            k = ra[0].index(name[:-2] + "_v")
+            scale[c] = scale[k] = max(scale[c], scale[k])
     for ia, (x, y) in enumerate(zip(ra[1:], rb[1:])):
         for c in range(cols):
             if abs(float(x[c]) - float(y[c])) > 1e-12 * scale[c]:

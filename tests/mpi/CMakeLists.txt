@@ -38,8 +38,8 @@ swsph_decompose_test(mpi_decompose_dam_break_1d_np2 2 dam_break_1d_dry 0.10)
 # Commands other than run, decompose and info are refused on several ranks (exit 2), and so is a case with a
 # feature a distributed run does not support yet, naming the feature.
 add_test(NAME mpi_run_refused COMMAND ${CMAKE_COMMAND} -DEXE=${SWSPH_MPIEXEC}
-         "-DARGS=-np;2;--oversubscribe;$<TARGET_FILE:swsph>;run;${PROJECT_SOURCE_DIR}/cases/channel_uniform/case.toml;--out;${CMAKE_CURRENT_BINARY_DIR}/mpi_run_refused"
-         "-DREGEX=open boundaries.*is not supported on more than one MPI rank" -P ${PROJECT_SOURCE_DIR}/tests/apps/expect_failure.cmake)
+         "-DARGS=-np;2;--oversubscribe;$<TARGET_FILE:swsph>;run;${PROJECT_SOURCE_DIR}/cases/dbdb/case.toml;--set;plugins=[\"example\"];--out;${CMAKE_CURRENT_BINARY_DIR}/mpi_run_refused"
+         "-DREGEX=plug-in 'example'.*is not supported on more than one MPI rank" -P ${PROJECT_SOURCE_DIR}/tests/apps/expect_failure.cmake)
 set_tests_properties(mpi_run_refused PROPERTIES ENVIRONMENT "${SWSPH_MPI_ENV}" LABELS mpi TIMEOUT 60)
 add_test(NAME mpi_bench_refused COMMAND ${CMAKE_COMMAND} -DEXE=${SWSPH_MPIEXEC}
          "-DARGS=-np;2;--oversubscribe;$<TARGET_FILE:swsph>;bench;${PROJECT_SOURCE_DIR}/cases/dbdb/case.toml"
@@ -78,6 +78,21 @@ swsph_same_answer_test(mpi_run_pollutant_patch_np2 2 pollutant_patch/case.toml -
                        --set plugin.pollutant.diffusivity=0.2 "--set" "plugin.pollutant.patch_centre=[2.5,0.5]"
                        --set plugin.pollutant.patch_sigma=0.3)
 swsph_same_answer_test(mpi_run_pollutant_patch_np4 4 pollutant_patch/case.toml --set time.end=0.1 --set time.output_interval=0.05)
+# Open boundaries over MPI: the buffer set replicated, the fluid near the boundaries gathered in id order for the
+# buffer states and the exchange, new fluid numbered over the ranks (open_boundary_exchange.hpp). The channel
+# case for 0.5 s: about 120 particles enter and leave at each end, on 2 and 4 ranks (cuts across the channel).
+swsph_same_answer_test(mpi_run_channel_uniform_np2 2 channel_uniform/case.toml --set time.end=0.5
+                       --set time.output_interval=0.25)
+swsph_same_answer_test(mpi_run_channel_uniform_np4 4 channel_uniform/case.toml --set time.end=0.5
+                       --set time.output_interval=0.25)
+# The supercritical channel (depth and velocity imposed, a flat bed without bed particles: new fluid takes the
+# bed's values), 0.5 s: about 500 particles through each end.
+swsph_same_answer_test(mpi_run_channel_supercritical_np2 2 channel_supercritical/case.toml --set time.end=0.5
+                       --set time.output_interval=0.25)
+# A wide short channel (tests/mpi/wide_channel.toml, 5000 particles) whose rank cuts cross both boundaries: the
+# buffer states, the new fluid's templates and the leaving fluid come from several ranks.
+swsph_same_answer_test(mpi_run_wide_channel_np2 2 ../tests/mpi/wide_channel.toml)
+swsph_same_answer_test(mpi_run_wide_channel_np4 4 ../tests/mpi/wide_channel.toml)
 swsph_same_answer_test(mpi_run_box_obstacle_np2 2 box_obstacle/case.toml --set time.end=0.06
                        --set time.output_times=[])
 
