@@ -89,6 +89,10 @@ swsph_same_answer_test(mpi_run_channel_uniform_np4 4 channel_uniform/case.toml -
 # bed's values), 0.5 s: about 500 particles through each end.
 swsph_same_answer_test(mpi_run_channel_supercritical_np2 2 channel_supercritical/case.toml --set time.end=0.5
                        --set time.output_interval=0.25)
+# Over a cosine hump with bed particles (new fluid takes its bed from bed_interpolation), 1 s: about 110
+# particles through each end.
+swsph_same_answer_test(mpi_run_channel_hump_np2 2 channel_hump/case.toml --set time.end=1.0
+                       --set time.output_interval=0.5)
 # A wide short channel (tests/mpi/wide_channel.toml, 5000 particles) whose rank cuts cross both boundaries: the
 # buffer states, the new fluid's templates and the leaving fluid come from several ranks.
 swsph_same_answer_test(mpi_run_wide_channel_np2 2 ../tests/mpi/wide_channel.toml)
