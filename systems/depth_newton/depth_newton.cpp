@@ -35,6 +35,7 @@ void depth_newton::declare(engine::access& a) const {
   a.read<reference_depth>("fluid").read<reference_smoothing_length>("fluid").read<continuity_rate>("fluid");
   a.read<velocity_x>("fluid").read<velocity_y>("fluid");
   if (canonical_) a.read<engine::particle_id>("fluid");
+  if (canonical_ && open_) a.read<engine::particle_id>(components::sets::open_boundary);
   if (distributed_) a.read_resource(engine::distributed_resource);
   a.write<density>("fluid").write<depth>("fluid").write<smoothing_length>("fluid");
   a.write<search_smoothing_length>("fluid");
@@ -57,7 +58,8 @@ void grow_lists(std::span<const std::uint32_t> grown, std::span<const real> x, s
                 std::span<const real> h, std::span<real> hs, std::span<const engine::particle_id_t> ids,
                 const solver_settings& st, engine::neighbour_list& ff,
                 engine::neighbour_list* fv, const virtual_view& vv, engine::neighbour_list* fo,
-                const buffer_view& bv, engine::cell_grid& grid, engine::parallel& par) {
+                const buffer_view& bv, std::span<const engine::particle_id_t> buffer_ids, engine::cell_grid& grid,
+                engine::parallel& par) {
   // The lists' h of the grown particles becomes their h; every pair the criteria then admit that the lists
   // lack is added (fluid pairs both ways: the fluid list is symmetric). The candidates are every particle
   // (a few grown particles: cheaper than any search structure), or for many the 3x3 cells around each in a
@@ -102,7 +104,11 @@ void grow_lists(std::span<const std::uint32_t> grown, std::span<const real> x, s
     engine::add_pairs(nl, adds);
   };
   if (fv) one_way(*fv, vv.x, vv.y);
-  if (fo) one_way(*fo, bv.x, bv.y);
+  if (fo) {
+    one_way(*fo, bv.x, bv.y);
+    // The canonical order of the lists against the (moving) buffer set: by buffer id (neighbour_search).
+    if (!buffer_ids.empty()) engine::sort_by_key(*fo, grown, buffer_ids);
+  }
 }
 }  // namespace
 
@@ -302,7 +308,10 @@ void depth_newton::run(engine::step_context& ctx) {
         for (auto i : todo) hs[i] = h[i];
         halo_grown = share_grown_search_h(ctx, *dist, todo, hs);
       }
-      grow_lists(todo, x, y, h, hs, ids, st, ff, walls_ ? fv : nullptr, vv, fo, bv, grow_grid_, ctx.par());
+      const auto buffer_ids = canonical_ && fo ? ctx.read<engine::particle_id>(components::sets::open_boundary)
+                                               : std::span<const engine::particle_id_t>{};
+      grow_lists(todo, x, y, h, hs, ids, st, ff, walls_ ? fv : nullptr, vv, fo, bv, buffer_ids, grow_grid_,
+                 ctx.par());
       if (dist) add_halo_pairs(ctx, halo_grown, x, y, hs, ids, st, ff, n);
       ctx.report("newton_list_patches", 1);
       continue;

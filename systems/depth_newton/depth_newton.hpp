@@ -48,7 +48,8 @@ namespace swsph::systems {
 class depth_newton final : public engine::system {
  public:
   /// `walls`: whether a virtual set and the fluid_virtual list exist; `open`: the same for open boundaries.
-  /// `canonical`: lists grown here are kept in id order (neighbour_search's canonical order).
+  /// `canonical`: lists grown here are kept in id order (neighbour_search's canonical order; the lists against the
+  /// open-boundary buffer by buffer id, reading open_boundary/particle_id).
   /// `distributed` (a run over several MPI ranks; canonical too): the rounds of list growth are taken by every
   /// rank together, the halo rows' search h shared each round (systems/neighbour_search/halo_pair_completion.hpp).
   /// `bed`: bed particles exist, so the images follow the bed along the wall (reads bed_gradient_*;

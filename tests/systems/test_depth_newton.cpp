@@ -6,8 +6,9 @@
 // min_depth, not held at a fraction of its own d0), that a thin particle at its bound (the fixed cap, the
 // minimum-depth cap, the growth bound) converges to ρ = S(h_bound) at once, that particles
 // whose h outgrows the lists get their lists grown in place (every pair of the criterion, both ways) and are
-// solved again to the depth complete lists give, and that the results are bit-identical under every backend
-// and thread count.
+// solved again to the depth complete lists give (with the canonical order, lists against the open-boundary
+// buffer in buffer id order: the same bits for any buffer store order), and that the results are
+// bit-identical under every backend and thread count.
 #include <doctest/doctest.h>
 
 #include <algorithm>
@@ -15,10 +16,12 @@
 #include <set>
 #include <vector>
 
+#include "components/neighbours.hpp"
 #include "engine/profiler.hpp"
 #include "systems/depth_newton/depth_newton.hpp"
 #include "systems/depth_newton/smoothing_length_cap.hpp"
 #include "systems/kernels/kernels.hpp"
+#include "systems/setup/initial_particles.hpp"
 #include "solver_test_world.hpp"
 
 using namespace swsph;
@@ -439,4 +442,85 @@ TEST_CASE("1-D lattice converges to its depth in a few iterations; isolated part
 TEST_CASE("Newton derivative matches a finite difference of rho - S(rho)") {
   check_derivative(2);
   check_derivative(1);
+}
+
+/// With open boundaries and the canonical order, lists against the buffer that depth_newton grows stay in
+/// buffer id order, so the solve gives the same bits whatever the buffer store's order (over MPI the buffer
+/// is replicated; on one rank the cell sort reorders it): a buffer of two layers left of the lattice, stored
+/// once in id order and once reversed, and particles next to it whose depth doubles (their h outgrows the
+/// lists).
+TEST_CASE("canonical order: lists grown against the open-boundary buffer stay in buffer id order") {
+  const int dim = 2;
+  const auto l = make_lattice(dim);
+  auto solve = [&](engine::world& w, bool reversed, engine::backend_kind backend, int threads,
+                   engine::profiler& prof) {
+    make_world(w, dim, l, false);
+    auto& b = w.add_set(std::string(sets::open_boundary));
+    systems::add_open_boundary_columns(b);
+    b.append(2 * side);
+    auto bx = b.get<position_x>(), by = b.get<position_y>(), bm = b.get<mass>(), bd = b.get<depth>();
+    auto bh = b.get<smoothing_length>(), brho = b.get<density>();
+    for (int k = 0; k < 2 * side; ++k) {
+      bx[k] = -spacing * (static_cast<real>(k % 2) + real(0.5));
+      by[k] = spacing * (static_cast<real>(k / 2) + real(0.5));
+      bd[k] = depth0;
+      brho[k] = real(1000) * depth0;
+      bm[k] = real(1000) * depth0 * spacing * spacing;
+      bh[k] = real(1.2) * spacing;
+    }
+    if (reversed) {
+      std::vector<std::uint32_t> order(b.size());
+      for (std::uint32_t k = 0; k < order.size(); ++k)
+        order[k] = static_cast<std::uint32_t>(order.size() - 1 - k);
+      b.reorder(order);
+    }
+    auto& st = w.get<systems::solver_settings>(systems::settings_resource);
+    st.newton_tolerance = real(1e-12);
+    st.newton_max_iterations = 60;
+    auto search = [&](engine::pipeline& p, real skin) {
+      p.emplace<systems::neighbour_search>("fluid",
+                                           systems::neighbour_search::standard_targets(false, true, false),
+                                           st.support, skin, 0, true);
+      p.emplace<systems::depth_newton>(false, true, true);
+    };
+    st.search_skin = 2;
+    engine::pipeline pre;
+    search(pre, st.search_skin);
+    test::run_pipeline(w, pre, engine::backend_kind::serial, 1);
+    st.search_skin = real(1.1);
+    auto d0 = w.set("fluid").get<reference_depth>();
+    for (std::size_t i = 0; i < l.x.size(); ++i)
+      if (l.x[i] < 2 * spacing && l.y[i] > 8 * spacing && l.y[i] < 16 * spacing) d0[i] *= 2;
+    engine::pipeline p;
+    search(p, st.search_skin);
+    test::run_pipeline(w, p, backend, threads, &prof);
+  };
+  std::vector<real> ref;
+  for (auto [backend, threads] : test::all_runs()) {
+    CAPTURE(engine::backend_name(backend));
+    CAPTURE(threads);
+    engine::world a, r;
+    engine::profiler pa, pr;
+    solve(a, false, backend, threads, pa);
+    solve(r, true, backend, threads, pr);
+    REQUIRE(pa.counters().count("newton_list_patches") == 1);  // the lists grew
+    for (auto* w : {&a, &r}) {
+      const auto ids = w->set(std::string(sets::open_boundary)).ids();
+      const auto& fo = w->get<engine::neighbour_list>(neighbours::fluid_open_boundary);
+      std::size_t pairs = 0;
+      for (std::uint32_t i = 0; i < fo.sources(); ++i) {
+        const auto row = fo.of(i);
+        pairs += row.size();
+        CHECK(std::is_sorted(row.begin(), row.end(),
+                             [&](std::uint32_t x, std::uint32_t y) { return ids[x] < ids[y]; }));
+      }
+      CHECK(pairs > 0);
+    }
+    const auto ra = a.set("fluid").get<density>(), rr = r.set("fluid").get<density>();
+    CHECK(std::equal(ra.begin(), ra.end(), rr.begin()));
+    if (ref.empty())
+      ref.assign(ra.begin(), ra.end());
+    else
+      CHECK(std::equal(ra.begin(), ra.end(), ref.begin()));
+  }
 }
