@@ -63,17 +63,9 @@ struct continuity_rate {
   using type = real;
   static constexpr std::string_view label = "continuity_rate";
 };
-/// Internal (pressure + stabilisation) acceleration [m/s²].
-struct internal_accel_x {
-  using type = real;
-  static constexpr std::string_view label = "internal_accel_x";
-};
-/// Internal acceleration [m/s²].
-struct internal_accel_y {
-  using type = real;
-  static constexpr std::string_view label = "internal_accel_y";
-};
-/// Total acceleration (seed eq. 4) [m/s²].
+/// Acceleration [m/s²]: internal_forces writes the internal (pressure + stabilisation) part a_int, which
+/// bed_sources turns in place into the total of the seed's eq. 4 (one column pair for both: a_int is read by
+/// bed_sources alone, so a separate pair was 16 B per particle held for nothing).
 struct accel_x {
   using type = real;
   static constexpr std::string_view label = "accel_x";

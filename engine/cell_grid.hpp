@@ -16,6 +16,7 @@
 
 #include "engine/parallel.hpp"
 #include "engine/real.hpp"
+#include "engine/scratch.hpp"
 
 namespace swsph::engine {
 
@@ -43,6 +44,23 @@ class cell_grid {
   std::span<const std::uint32_t> cell_start() const { return start_; }
   /// Cell key (cy*nx + cx) of each point.
   std::span<const std::uint32_t> keys() const { return key_; }
+
+  /// For a grid that lives for one pass: takes its arrays (keys, order, cell starts) from the std::uint32_t
+  /// slots 0-2 of `pool` before build(), so the pass reuses the capacity another system's grid left there.
+  void borrow(scratch& pool) {
+    key_ = pool.take<std::uint32_t>(0);
+    order_ = pool.take<std::uint32_t>(1);
+    start_ = pool.take<std::uint32_t>(2);
+  }
+  /// Gives the arrays back to `pool` after the pass; the grid is then empty (no points).
+  void give_back(scratch& pool) {
+    pool.give<std::uint32_t>(0, std::move(key_));
+    pool.give<std::uint32_t>(1, std::move(order_));
+    pool.give<std::uint32_t>(2, std::move(start_));
+    key_.clear();
+    order_.clear();
+    start_.clear();
+  }
 
   /// Cell coordinates (unclamped, may lie outside the grid) of a point.
   std::pair<long, long> cell_of(real x, real y) const {

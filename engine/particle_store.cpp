@@ -130,10 +130,14 @@ void particle_store::reorder(std::span<const std::uint32_t> order) {
   if (order.size() != size_)
     throw lookup_error("set '" + name_ + "': reorder with " + std::to_string(order.size()) +
                        " indices for " + std::to_string(size_) + " particles");
-  seen_.assign(size_, 0);
-  for (auto o : order) {
-    if (o >= size_ || seen_[o]) throw lookup_error("set '" + name_ + "': reorder index list is not a permutation");
-    seen_[o] = 1;
+  {
+    // One bit per row, freed before the columns are permuted (a byte per row kept in the store was 1 B per
+    // particle of resident memory for the whole run).
+    std::vector<bool> seen(size_, false);
+    for (auto o : order) {
+      if (o >= size_ || seen[o]) throw lookup_error("set '" + name_ + "': reorder index list is not a permutation");
+      seen[o] = true;
+    }
   }
   for (auto& c : columns_) c->permute(order);
   rebuild_reverse_map();

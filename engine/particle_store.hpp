@@ -313,7 +313,6 @@ class particle_store {
   particle_id_t next_id_ = 0;
   std::vector<std::unique_ptr<column_base>> columns_;
   std::vector<std::uint32_t> row_of_id_;  // UINT32_MAX = not alive
-  std::vector<std::uint8_t> seen_;        // scratch for permutation checks
 };
 
 }  // namespace swsph::engine

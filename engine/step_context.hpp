@@ -83,6 +83,11 @@ class step_context {
   std::uint64_t epoch(std::string_view set) { return world_.set(set).epoch(); }
   /// Whether a set exists.
   bool has_set(std::string_view set) const { return world_.has_set(set); }
+  /// Whether a set exists and has the column `column` (always allowed: columns are registered at set-up, so a
+  /// system may write an optional column, such as an output-only one, only where it is stored).
+  bool has_column(std::string_view set, std::string_view column) const {
+    return world_.has_set(set) && world_.set(set).has(column);
+  }
   /// Whether a resource exists.
   bool has_resource(std::string_view name) const { return world_.has(name); }
 

@@ -33,7 +33,7 @@ struct result {
   double wall;
   double pss;
   double newton_per_step;
-  double bytes_per_particle;   // the store's own accounting (columns + neighbour lists)
+  double bytes_per_particle;   // the store's own accounting (columns, neighbour lists, shared work arrays)
   double peak_rss_bytes;       // the OS's peak resident set (VmHWM) of this configuration
   double peak_rss_per_particle;  // that over the fluid particles at the end
   double base_rss_bytes;       // the resident set when the configuration starts (program, libraries, freed heap)

@@ -114,13 +114,14 @@ int run_case_prepare(const case_prepare_options& o) {
     j["bed_interpolation_max_difference_m"] = worst;
     j["bed_interpolation_max_difference_at"] = {wx, wy};
   }
+  std::vector<real> eta(f.size());  // b + d, the derived column surface_elevation of the field output
   {
     auto b = f.get<bed_elevation>();
     auto d = f.get<depth>();
-    auto eta = f.column_data<real>("surface_elevation");
     for (std::size_t i = 0; i < f.size(); ++i) eta[i] = b[i] + d[i];
   }
-  systems::write_vtu(dir + "/fluid_0000.vtu", f, {}, 0.0, {});  // every column
+  const std::vector<systems::derived_column> derived{{"surface_elevation", eta}};
+  systems::write_vtu(dir + "/fluid_0000.vtu", f, {}, 0.0, derived);  // every column
   if (nv > 0) systems::write_vtu(dir + "/virtual.vtu", w.set("virtual"), {}, 0.0);
   for (const auto& g : cfg.gauges) j["gauges"].push_back({{"name", g.name}, {"x", g.x}, {"y", g.y}});
   std::string map;

@@ -17,6 +17,11 @@ cell_sort::cell_sort(std::vector<std::string> sets, real support, cell_sort_poli
 
 void cell_sort::declare(engine::access& a) const {
   for (const auto& s : sets_) a.structural(s);
+  a.write_resource(engine::scratch_resource);
+}
+
+void cell_sort::attach(engine::world& w) {
+  if (!w.has(engine::scratch_resource)) w.emplace<engine::scratch>(engine::scratch_resource);
 }
 
 void cell_sort::run(engine::step_context& ctx) {
@@ -68,18 +73,32 @@ void cell_sort::run(engine::step_context& ctx) {
       hmax = engine::parallel_reduce(
           par, n, real(0), [&](std::size_t i) { return h[i]; }, [](real a, real b) { return std::max(a, b); });
     }
-    grid_.build(x, y, hmax > 0 ? support_ * hmax : real(1), par, "set '" + sets_[k] + "'");
-    store.reorder(grid_.order());
+    {
+      // The grid lives for this sort only: its arrays come from the pool's slots, where the neighbour search
+      // takes them next.
+      auto& pool = ctx.write_resource<engine::scratch>(engine::scratch_resource);
+      engine::cell_grid grid;
+      grid.borrow(pool);
+      grid.build(x, y, hmax > 0 ? support_ * hmax : real(1), par, "set '" + sets_[k] + "'");
+      store.reorder(grid.order());
+      st.cell = grid.cell_size();
+      grid.give_back(pool);
+    }
     st.sorted = true;
     st.epoch = store.epoch();
     st.steps_since = 0;
-    st.cell = grid_.cell_size();
     st.next_id = store.next_id();
     st.x0.assign(x.begin(), x.end());
     st.y0.assign(y.begin(), y.end());
     ++sorts_[k];
     ctx.report("cell_sorts", 1.0);
   }
+}
+
+std::size_t cell_sort::held_bytes() const {
+  std::size_t b = 0;
+  for (const auto& st : state_) b += (st.x0.capacity() + st.y0.capacity()) * sizeof(real);
+  return b;
 }
 
 namespace {

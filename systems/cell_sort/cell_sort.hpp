@@ -4,7 +4,8 @@
 /// (AMReX ReorderParticles / LAMMPS Atom::sort). Computes the cell order with cell_grid (counting sort)
 /// and applies it to every column with particle_store::reorder.
 ///
-/// Reads/writes: every column of the sorted sets (structural: a barrier).
+/// Reads/writes: every column of the sorted sets (structural: a barrier); the work-array pool engine/scratch
+/// (the sort's cell grid, std::uint32_t slots 0-2).
 /// Phase: sort.   Timing group: R(t) (it is part of the search cost).
 /// Trigger, per set: first call; a structural change by another system that left more than
 /// `new_fraction` of the rows unsorted (rows created since the last sort, found by their ids; 0 = any
@@ -15,6 +16,9 @@
 /// sit at the end of the store until the next sort, which only costs locality, never correctness (every
 /// neighbour pass bins the particles afresh).
 /// Equation: none (data layout only; results do not depend on it beyond round-off of summation order).
+/// Memory: between calls it holds the displacement baseline only (two reals per particle); the cell grid of a
+/// sort (a key and an order entry per particle and the cell offsets: 9 B per particle at 1e6) lives in the
+/// pool's slots, which the neighbour search's grid reuses, so the two are never held at once.
 
 #include <string>
 #include <vector>
@@ -40,11 +44,14 @@ class cell_sort final : public engine::system {
   engine::phase phase() const override { return engine::phase::sort; }
   engine::timing_group group() const override { return engine::timing_group::search; }
   void declare(engine::access& a) const override;
+  void attach(engine::world& w) override;
   void run(engine::step_context& ctx) override;
   void save_state(std::ostream& os) const override;
   void load_state(std::istream& is) override;
   /// Number of sorts done per set (same order as the constructor's sets).
   const std::vector<std::uint64_t>& sorts() const { return sorts_; }
+  /// Bytes held between calls (the displacement baselines).
+  std::size_t held_bytes() const;
 
  private:
   struct set_state {
@@ -60,7 +67,6 @@ class cell_sort final : public engine::system {
   cell_sort_policy policy_;
   std::vector<set_state> state_;
   std::vector<std::uint64_t> sorts_;
-  engine::cell_grid grid_;
 };
 
 }  // namespace swsph::systems

@@ -49,6 +49,11 @@ void depth_newton::declare(engine::access& a) const {
     declare_buffer_reads(a);
     a.write_resource(neighbours::fluid_open_boundary);
   }
+  a.write_resource(engine::scratch_resource);
+}
+
+void depth_newton::attach(engine::world& w) {
+  if (!w.has(engine::scratch_resource)) w.emplace<engine::scratch>(engine::scratch_resource);
 }
 
 namespace {
@@ -157,7 +162,11 @@ void depth_newton::run(engine::step_context& ctx) {
   // is kept for the growth bound of every round (not the predicted h alone: after a violent compression the
   // predictor's h undershoots, and a bound on it kept the solve from recovering: h fell to 7e-8 m within 127
   // steps of the Malpasset 10 m run).
-  auto& h_pred = h_start_;
+  // (A search again below takes the pool's slots too: it then finds slot 0 taken, uses a vector of its own,
+  // and this bound, given back last, takes the slot back.)
+  auto& pool = ctx.write_resource<engine::scratch>(engine::scratch_resource);
+  engine::scratch_vector<real> h_start(&pool, 0);
+  auto& h_pred = h_start.v;
   h_pred.resize(n);
   engine::parallel_for(ctx.par(), n, [&](std::size_t i) {
     rho[i] *= predictor_factor(1 + dt * D[i]);
@@ -312,16 +321,16 @@ void depth_newton::run(engine::step_context& ctx) {
     std::copy(h.begin(), h.begin() + static_cast<std::ptrdiff_t>(n), hs.begin());
     const point_cloud cloud{x, y, std::span<const real>(h.data(), n)};
     ff_builder_.build(ctx.par(), cloud, cloud, search_criterion::symmetric, st.support, true, ff, "set 'fluid'",
-                      st.search_skin, st.search_skin);
+                      st.search_skin, st.search_skin, nullptr, &pool);
     if (walls_) {
       const point_cloud wall{vv.x, vv.y, {}};
       fv_builder_.build(ctx.par(), cloud, wall, search_criterion::source_h, st.support, false, *fv,
-                        "set 'virtual'", st.search_skin, 1);
+                        "set 'virtual'", st.search_skin, 1, nullptr, &pool);
     }
     if (fo) {
       const point_cloud buf{bv.x, bv.y, {}};
       fo_builder_.build(ctx.par(), cloud, buf, search_criterion::source_h, st.support, false, *fo,
-                        "set 'open_boundary'", st.search_skin, 1);
+                        "set 'open_boundary'", st.search_skin, 1, nullptr, &pool);
     }
     ctx.report("newton_researches", 1);
   }

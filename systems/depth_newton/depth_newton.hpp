@@ -16,7 +16,8 @@
 ///         open boundaries: buffer particles are sources like fluid, kernel h_i, scheme.md §9.2);
 ///         neighbours/fluid_fluid, fluid_virtual, fluid_open_boundary; solver/settings; the clock.
 /// Writes: fluid/density, depth, smoothing_length, search_smoothing_length; the neighbour lists when h
-///         outgrows them (see below).
+///         outgrows them (see below); the work-array pool engine/scratch (the step's growth bounds, real slot
+///         0, and the grids and copies of a search again: not held between steps).
 /// Phase:  depth.   Timing group: C(t).   Counters: newton_iterations (summed over particles),
 ///         newton_max_iterations (worst particle), newton_fallbacks, newton_list_patches, newton_researches.
 /// Choices (scheme.md §9.2, §9.3, §21): a particle whose Newton update gives ρ ≤ 0 or a non-finite value
@@ -60,6 +61,7 @@ class depth_newton final : public engine::system {
   engine::phase phase() const override { return engine::phase::depth; }
   engine::timing_group group() const override { return engine::timing_group::depth; }
   void declare(engine::access& a) const override;
+  void attach(engine::world& w) override;
   void run(engine::step_context& ctx) override;
 
  private:
@@ -67,7 +69,6 @@ class depth_newton final : public engine::system {
   neighbour_builder ff_builder_, fv_builder_, fo_builder_;  // searches again when many outgrow (not canonical)
   engine::cell_grid grow_grid_;  // candidates of many outgrown particles (canonical order)
   std::vector<std::uint32_t> todo_;  // the particles solved again in a later round
-  std::vector<real> h_start_;  // max(starting, predicted h) of this step (the growth bound, smoothing_length_cap.hpp)
 };
 
 }  // namespace swsph::systems

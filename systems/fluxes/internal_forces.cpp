@@ -9,6 +9,7 @@
 #include "components/particle.hpp"
 #include "components/shallow_water.hpp"
 #include "engine/neighbour_list.hpp"
+#include "engine/scratch.hpp"
 #include "engine/simd.hpp"
 #include "engine/step_context.hpp"
 #include "systems/boundaries/buffer_view.hpp"
@@ -30,13 +31,18 @@ void internal_forces::declare(engine::access& a) const {
   a.read<grad_depth_x>("fluid").read<grad_depth_y>("fluid").read<grad_u_x>("fluid").read<grad_u_y>("fluid");
   a.read<grad_v_x>("fluid").read<grad_v_y>("fluid");
   a.read_resource(neighbours::fluid_fluid).read_resource(settings_resource);
-  a.write<internal_accel_x>("fluid").write<internal_accel_y>("fluid").write<continuity_rate>("fluid");
+  a.write<accel_x>("fluid").write<accel_y>("fluid").write<continuity_rate>("fluid");
   if (walls_) {
     declare_virtual_reads(a);
     // On a bed the images follow the bed along the wall (systems/boundaries/virtual_images.hpp).
     if (bed_) a.read<bed_gradient_x>("fluid").read<bed_gradient_y>("fluid");
   }
   if (open_) declare_buffer_reads(a);
+  a.write_resource(engine::scratch_resource);
+}
+
+void internal_forces::attach(engine::world& w) {
+  if (!w.has(engine::scratch_resource)) w.emplace<engine::scratch>(engine::scratch_resource);
 }
 
 namespace {
@@ -213,24 +219,28 @@ void internal_forces::run(engine::step_context& ctx) {
   }
   buffer_view bv;
   if (open_) bv = read_buffer(ctx);
-  auto ax = ctx.write<internal_accel_x>("fluid");
-  auto ay = ctx.write<internal_accel_y>("fluid");
+  auto ax = ctx.write<accel_x>("fluid");  // a_int; bed_sources adds the bed terms in place
+  auto ay = ctx.write<accel_y>("fluid");
   auto D = ctx.write<continuity_rate>("fluid");
   // Per-particle factors, once per step instead of once per pair: c + |u| and 1/(Ω ρ²) = d_m/(α ρ), for
   // every row (halo rows are neighbours too); the pair loop computes the owned rows.
   const std::size_t n = f.x.size(), owned = ctx.owned("fluid");
-  wave_.resize(n);
-  pcoef_.resize(n);
+  auto& pool = ctx.write_resource<engine::scratch>(engine::scratch_resource);
+  engine::scratch_vector<real> wave_buf(&pool, 0), pcoef_buf(&pool, 1);
+  auto& wave = wave_buf.v;
+  auto& pcoef = pcoef_buf.v;
+  wave.resize(n);
+  pcoef.resize(n);
   // A particle is bounded (∂h/∂ρ = 0) where depth_newton held its h below the law's h(ρ): at the minimum-depth
   // cap or the growth bound (smoothing_length_cap.hpp); at the cap itself also when h(ρ) lies just below it.
   const real dm = static_cast<real>(st.dim), near = 1 - real(1e-6);
   const auto d0 = ctx.read<reference_depth>("fluid");
   engine::parallel_for(ctx.par(), n, [&](std::size_t i) {
-    wave_[i] = std::sqrt(st.gravity * f.d[i]) + std::sqrt(f.u[i] * f.u[i] + f.v[i] * f.v[i]);
+    wave[i] = std::sqrt(st.gravity * f.d[i]) + std::sqrt(f.u[i] * f.u[i] + f.v[i] * f.v[i]);
     const real hi = f.h[i];
     const bool bounded = hi >= near * smoothing_length_cap(st, f.h0[i], d0[i]) ||
                          hi < near * law_smoothing_length(st.dim, f.h0[i], st.water_density * d0[i], f.rho[i]);
-    pcoef_[i] = dm / (safe_alpha(f.al[i], f.rho[i], dm, bounded) * f.rho[i]);
+    pcoef[i] = dm / (safe_alpha(f.al[i], f.rho[i], dm, bounded) * f.rho[i]);
   });
   const stabiliser_kind stabiliser = choice_ ? choice_->stabiliser : st.stabiliser;
   // Nothing reads the reconstruction without a stabiliser, so MUSCL is skipped there.
@@ -240,9 +250,9 @@ void internal_forces::run(engine::step_context& ctx) {
     auto go = [&](auto stab) {
       using S = decltype(stab);
       if (muscl)
-        force_loop<K, S, true>(ctx.par(), f, ff, fv, vv, bv, st, wave_, pcoef_, ax, ay, D, owned);
+        force_loop<K, S, true>(ctx.par(), f, ff, fv, vv, bv, st, wave, pcoef, ax, ay, D, owned);
       else
-        force_loop<K, S, false>(ctx.par(), f, ff, fv, vv, bv, st, wave_, pcoef_, ax, ay, D, owned);
+        force_loop<K, S, false>(ctx.par(), f, ff, fv, vv, bv, st, wave, pcoef, ax, ay, D, owned);
     };
     switch (stabiliser) {
       case stabiliser_kind::artificial_viscosity: go(artificial_viscosity{}); break;

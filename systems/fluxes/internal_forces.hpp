@@ -17,7 +17,9 @@
 ///         along the wall);
 ///         open_boundary/* (with open boundaries); neighbours/fluid_fluid, fluid_virtual, fluid_open_boundary;
 ///         solver/settings.
-/// Writes: fluid/internal_accel_x, internal_accel_y, continuity_rate.
+/// Writes: fluid/accel_x, accel_y (a_int; bed_sources turns them into the total in place), continuity_rate;
+///         the work-array pool engine/scratch (the per-particle c + |u| and 1/(Ω ρ²) of the step, real slots
+///         0-1, not held between steps).
 /// Phase:  fluxes.   Timing group: A(t).
 /// Choices (scheme.md §11.4, §11.6, §21.4): the image term is the full symmetric pair term for every
 /// stabiliser (the Riemann build of the code uses half of it, which leaves 51 % of the first-row pressure
@@ -63,12 +65,12 @@ class internal_forces final : public engine::system {
   engine::phase phase() const override { return engine::phase::fluxes; }
   engine::timing_group group() const override { return engine::timing_group::acceleration; }
   void declare(engine::access& a) const override;
+  void attach(engine::world& w) override;
   void run(engine::step_context& ctx) override;
 
  private:
   bool walls_, open_, bed_;
   std::optional<flux_choice> choice_;
-  std::vector<real> wave_, pcoef_;  // per-particle c + |u| and 1/(Ω ρ²), rebuilt each step
 };
 
 }  // namespace swsph::systems

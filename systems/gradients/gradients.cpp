@@ -51,7 +51,10 @@ void gradients::run(engine::step_context& ctx) {
   auto h0 = ctx.read<reference_smoothing_length>("fluid");
   const auto& ff = ctx.read_resource<engine::neighbour_list>(neighbours::fluid_fluid);
   auto al = ctx.write<alpha>("fluid");
-  auto L = ctx.write<correction_matrix>("fluid");
+  // L is stored only where an output writes it (simulation.hpp, stores_correction_matrix); each L_i is
+  // applied below as soon as it is computed.
+  std::span<matrix2> L;
+  if (ctx.has_column("fluid", correction_matrix::label)) L = ctx.write<correction_matrix>("fluid");
   auto gdx = ctx.write<grad_depth_x>("fluid");
   auto gdy = ctx.write<grad_depth_y>("fluid");
   auto gux = ctx.write<grad_u_x>("fluid");
@@ -163,7 +166,7 @@ void gradients::run(engine::step_context& ctx) {
       }
       al[i] = a;
       const matrix2 Li = invert_correction(M, dim);
-      L[i] = Li;
+      if (!L.empty()) L[i] = Li;
       auto apply = [&](const real* s, real& gx, real& gy) {
         gx = Li(0, 0) * s[0] + Li(0, 1) * s[1];
         gy = dim == 2 ? Li(1, 0) * s[0] + Li(1, 1) * s[1] : real(0);

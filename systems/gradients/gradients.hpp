@@ -10,7 +10,9 @@
 ///         reference_mass, reference_smoothing_length; virtual/* (with walls; bed_gradient_x, _y with walls and
 ///         bed particles: images follow the bed along the wall); open_boundary/* (with open
 ///         boundaries); neighbours/fluid_fluid, fluid_virtual, fluid_open_boundary; solver/settings.
-/// Writes: fluid/alpha, correction_matrix, grad_depth_{x,y}, grad_u_{x,y}, grad_v_{x,y}.
+/// Writes: fluid/alpha, grad_depth_{x,y}, grad_u_{x,y}, grad_v_{x,y}; correction_matrix where the fluid set
+///         has that column (each L_i is applied as it is computed and no system reads it back, so the solver
+///         stores it only for an output that writes it: 32 B per particle otherwise saved).
 /// Phase:  gradients.   Timing group: C(t).
 /// Choice (scheme.md §10 [!]): L and the gradients are always built, whichever density solver or splitting
 /// setting is used (the splitting build of the code leaves L = 0, so MUSCL is inert there). Images enter α

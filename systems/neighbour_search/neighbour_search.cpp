@@ -55,8 +55,37 @@ real median_of(std::span<const real> v, std::vector<real>& scratch) {
 void neighbour_builder::build(engine::parallel& par, const point_cloud& src, const point_cloud& tgt,
                               search_criterion crit, real support, bool same_set, engine::neighbour_list& out,
                               const std::string& what, real skin_src, real skin_tgt,
-                              const std::uint64_t* static_target_epoch) {
+                              const std::uint64_t* static_target_epoch, engine::scratch* pool) {
   const std::size_t n = src.x.size();
+  // A moving target's grid and copies are rebuilt every time: with a pool they are taken from its slots and
+  // given back when this build ends (also by an exception), so no build holds them between calls.
+  struct lease {
+    neighbour_builder& b;
+    engine::scratch* pool;
+    lease(neighbour_builder& nb, engine::scratch* p) : b(nb), pool(p) {
+      if (!pool) return;
+      b.grid_.borrow(*pool);
+      b.gx_ = pool->take<real>(0);
+      b.gy_ = pool->take<real>(1);
+      b.gh_ = pool->take<real>(2);
+      b.extra_offset_ = pool->take<std::uint32_t>(3);
+    }
+    ~lease() {
+      if (!pool) return;
+      b.grid_.give_back(*pool);
+      pool->give<real>(0, std::move(b.gx_));
+      pool->give<real>(1, std::move(b.gy_));
+      pool->give<real>(2, std::move(b.gh_));
+      pool->give<std::uint32_t>(3, std::move(b.extra_offset_));
+      b.gx_.clear();
+      b.gy_.clear();
+      b.gh_.clear();
+      b.extra_offset_.clear();
+    }
+    lease(const lease&) = delete;
+    lease& operator=(const lease&) = delete;
+  };
+  const lease pooled(*this, static_target_epoch ? nullptr : pool);
   const bool uses_src_h = crit != search_criterion::target_h;
   const bool uses_tgt_h = crit != search_criterion::source_h;
   const real hs_max = uses_src_h ? skin_src * max_of(par, src.h) : real(0);
@@ -285,6 +314,21 @@ void neighbour_builder::build(engine::parallel& par, const point_cloud& src, con
   out.index.resize(total);
 }
 
+std::size_t neighbour_builder::held_bytes() const {
+  auto cap = [](const auto& v) { return v.capacity() * sizeof(v[0]); };
+  auto grid = [&](const engine::cell_grid& g) {
+    return (g.keys().size() + g.order().size() + g.cell_start().size()) * sizeof(std::uint32_t);
+  };
+  std::size_t b = grid(grid_) + grid(big_grid_) + grid(src_grid_) + cap(big_) + cap(big_rank_) + cap(extra_offset_) +
+                  cap(extra_) + cap(big_x_) + cap(big_y_) + cap(scratch_) + cap(gx_) + cap(gy_) + cap(gh_) +
+                  cap(block_used_) + cap(region_) + cap(final_);
+  for (const auto& v : big_hits_) b += cap(v);
+  for (const auto& v : blocks_) b += cap(v);
+  for (const auto& v : spill_) b += cap(v);
+  for (const auto& v : keyed_) b += cap(v);
+  return b;
+}
+
 void neighbour_builder::find_big_pairs(engine::parallel& par, const point_cloud& src, const point_cloud& tgt,
                                        search_criterion crit, real support, bool same_set, real skin_src,
                                        real skin_tgt, const std::string& what) {
@@ -388,11 +432,13 @@ void neighbour_search::declare(engine::access& a) const {
   }
   if (skin_ != 1) a.write<search_smoothing_length>(source_);
   if (predict_dim_ > 0) a.read<continuity_rate>(source_);
+  a.write_resource(engine::scratch_resource);
 }
 
 void neighbour_search::attach(engine::world& w) {
   for (const auto& t : targets_)
     if (!w.has(t.resource)) w.emplace<engine::neighbour_list>(t.resource);
+  if (!w.has(engine::scratch_resource)) w.emplace<engine::scratch>(engine::scratch_resource);
 }
 
 void neighbour_search::run(engine::step_context& ctx) {
@@ -414,6 +460,7 @@ void neighbour_search::run(engine::step_context& ctx) {
   const std::size_t owned = ctx.owned(source_);
   src = {all.x.first(owned), all.y.first(owned), all.h.first(owned)};
   std::size_t pairs = 0;
+  auto& pool = ctx.write_resource<engine::scratch>(engine::scratch_resource);
   for (std::size_t k = 0; k < targets_.size(); ++k) {
     const auto& t = targets_[k];
     point_cloud tgt{ctx.read<position_x>(t.set), ctx.read<position_y>(t.set), {}};
@@ -426,7 +473,7 @@ void neighbour_search::run(engine::step_context& ctx) {
     // Static sets (walls, bed) keep their grid between steps, cached by structural epoch.
     const std::uint64_t epoch = ctx.epoch(t.set);
     builders_[k].build(ctx.par(), src, tgt, t.criterion, support_, same, list, "set '" + t.set + "'", skin_, skin_t,
-                       same || t.moving ? nullptr : &epoch);
+                       same || t.moving ? nullptr : &epoch, &pool);
     pairs += list.pairs();
   }
   if (skin_ != 1 && predict_dim_ == 0) {

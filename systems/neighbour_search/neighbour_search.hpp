@@ -5,7 +5,8 @@
 ///
 /// Reads:  <source>/position_x, position_y, smoothing_length; for each target its position_x, position_y
 ///         (and smoothing_length where the criterion uses the target's h).
-/// Writes: one CSR neighbour list resource per target (components/neighbours.hpp).
+/// Writes: one CSR neighbour list resource per target (components/neighbours.hpp); the work-array pool
+///         engine/scratch (the grids and coordinate copies of moving targets live there between steps).
 /// Phase:  neighbours.   Timing group: R(t).
 /// With a skin factor s the lists use s·h in place of h, h optionally the depth predictor's (see the
 /// constructor; then it also reads <source>/continuity_rate and the clock's Δt).
@@ -36,6 +37,7 @@
 #include "engine/cell_grid.hpp"
 #include "engine/neighbour_list.hpp"
 #include "engine/particle_store.hpp"
+#include "engine/scratch.hpp"
 #include "engine/system.hpp"
 
 namespace swsph::systems {
@@ -58,12 +60,16 @@ class neighbour_builder {
   /// Builds `out` for sources `src` against targets `tgt`. `same_set` excludes i == j.
   /// `skin_src` / `skin_tgt` scale the source / target h in the criterion (lists that stay valid while h
   /// grows by that factor; 1 = exact). With `static_target_epoch` (a target set that does not move, e.g. bed
-  /// or walls) the target grid is rebuilt only when that epoch or the cell size changes.
+  /// or walls) the target grid is rebuilt only when that epoch or the cell size changes. With `pool`, a build
+  /// without a cached grid takes its per-target arrays (the grid and the coordinate copies, 34 B per target
+  /// point) from the pool's slots and gives them back at its end (engine/scratch.hpp), so they are not held
+  /// between builds; without, they stay in the builder.
   void build(engine::parallel& par, const point_cloud& src, const point_cloud& tgt, search_criterion crit,
              real support, bool same_set, engine::neighbour_list& out, const std::string& what = "targets",
-             real skin_src = 1, real skin_tgt = 1, const std::uint64_t* static_target_epoch = nullptr);
-  /// The target grid of the last build.
-  const engine::cell_grid& grid() const { return grid_; }
+             real skin_src = 1, real skin_tgt = 1, const std::uint64_t* static_target_epoch = nullptr,
+             engine::scratch* pool = nullptr);
+  /// Bytes the builder holds between builds (its grids, copies and per-block buffers).
+  std::size_t held_bytes() const;
 
  private:
   /// The pairs of big targets that the sources' own stencils miss: each big target walks its own support

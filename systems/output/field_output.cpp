@@ -16,7 +16,7 @@ namespace swsph::systems {
 using namespace components;
 
 const std::vector<std::string>& field_output::derived_column_names() {
-  static const std::vector<std::string> names{"area"};
+  static const std::vector<std::string> names{"surface_elevation", "area"};
   return names;
 }
 
@@ -90,16 +90,16 @@ void field_output::write(simulation& sim, double t, bool final) {
     return;
   }
   {
-    auto eta = f.column_data<real>("surface_elevation");
+    surface_.resize(f.size());
     auto b = f.get<bed_elevation>();
     auto d = f.get<depth>();
-    for (std::size_t i = 0; i < f.size(); ++i) eta[i] = b[i] + d[i];
+    for (std::size_t i = 0; i < f.size(); ++i) surface_[i] = b[i] + d[i];
     auto m = f.get<mass>();
     auto rho = f.get<density>();
     area_.resize(f.size());
     for (std::size_t i = 0; i < f.size(); ++i) area_[i] = rho[i] > 0 ? m[i] / rho[i] : real(0);
   }
-  const std::vector<derived_column> derived{{"area", area_}};
+  const std::vector<derived_column> derived{{"surface_elevation", surface_}, {"area", area_}};
   const std::size_t k = frames_.frame_at(t);
   auto file = [&](const char* stem, const char* ext) {
     const auto name = output_frames::file_name(stem, k, ext);

@@ -10,8 +10,9 @@
 /// leaves only complete files. A restart into the same directory keeps the earlier frames (outputs.json and
 /// fluid.pvd list them) and continues the numbering.
 ///
-/// Derived columns, computed at each output for the writers (name them in [output] columns): `area`, the
-/// particle's area V = m/ρ [m², m in 1-D] (so that d = m/(ρ_w V) can be rebuilt from a file).
+/// Derived columns, computed at each output for the writers (name them in [output] columns):
+/// `surface_elevation`, b + d [m]; `area`, the particle's area V = m/ρ [m², m in 1-D] (so that d = m/(ρ_w V)
+/// can be rebuilt from a file). With every column (`columns = []`) they come after the store's columns.
 
 #include <memory>
 #include <string>
@@ -56,6 +57,9 @@ class field_output {
   std::unique_ptr<raster_accumulator> raster_;
   std::unique_ptr<flood_maps> maps_;
   std::vector<real> area_;  // the derived column `area`, filled at each output
+  // The derived column `surface_elevation` (b + d), filled at each output: a store column of it was 8 B per
+  // particle held through every step for the outputs alone.
+  std::vector<real> surface_;
 };
 
 }  // namespace swsph::systems

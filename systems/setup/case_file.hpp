@@ -99,8 +99,9 @@
 ///   [[probe]]    name, start = [x, y] (1-D: x), end, points (>= 2): a line of points written to
 ///                probe_<name>.csv (time, s, x, y, depth, surface, u, v) at every output
 ///   [output]     vtu (true), vtu_times (default every output), columns (fluid columns of the VTU and particle
-///                CSV files, default particle_id, depth, surface_elevation, velocity_x, velocity_y, bed_elevation,
-///                smoothing_length, mass, density, area (m/ρ, computed for output); [] = all),
+///                CSV files, default particle_id, depth, surface_elevation (b + d, computed for output),
+///                velocity_x, velocity_y, bed_elevation, smoothing_length, mass, density, area (m/ρ, computed
+///                for output); [] = all; the correction matrix is kept only when listed or with []),
 ///                walls (false: also write the virtual particles once), raster_cell (m, 2-D; 0 = none:
 ///                depth/speed at each VTU time and max depth/speed over all outputs as ESRI .asc),
 ///                gauge_columns (fluid columns but depth, e.g. a plug-in's, sampled at every [[gauge]]: a column

@@ -43,17 +43,18 @@ memory_estimate estimate_memory(const case_config& c) {
   const bool two_d = c.dimension == 2;
   const auto st = settings_from_case(c);
   const double kappa = static_cast<double>(st.support), skin = static_cast<double>(st.search_skin);
-  const double fluid_row = row_bytes([](engine::particle_store& s) {
+  const double fluid_row = row_bytes([&](engine::particle_store& s) {
     add_fluid_columns(s);
-    add_solver_fluid_columns(s);
+    add_solver_fluid_columns(s, stores_correction_matrix(c.output));
   });
   // Neighbours per particle of a lattice inside radius ρ·Δ: πρ² (2-D), 2ρ (1-D).
   auto within = [&](double rho) { return two_d ? std::numbers::pi * rho * rho : 2 * rho; };
   const double ff = within(kappa * skin * c.h_over_dx);
   const double fb = c.bed && (c.bed->profile != "flat" || c.bed->particles) ? within(kappa * c.bed->h_over_dx) : 0.0;
-  // Per fluid particle besides its columns: the search's copies of x, y and h in its grid's order, and the
-  // keys, order and cell starts of the search's grid and of cell_sort's.
-  const double per_fluid_scratch = 3.0 * sizeof(real) + 6.0 * sizeof(std::uint32_t);
+  // Per fluid particle besides its columns: the shared work arrays (engine/scratch.hpp), as large as their
+  // largest user, the search (copies of x, y and h in its grid's order; its grid's keys, order and cell
+  // starts, which cell_sort's grid reuses), and cell_sort's displacement baseline (x, y at the last sort).
+  const double per_fluid_scratch = 3.0 * sizeof(real) + 3.0 * sizeof(std::uint32_t) + 2.0 * sizeof(real);
   // The lists exist once (each block writes its region in place), with a margin of 1/16 per block
   // (neighbour_search.cpp), and one offset per particle per list.
   const double list_margin = 1.0 + 1.0 / 16.0;

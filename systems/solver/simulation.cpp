@@ -13,6 +13,7 @@
 
 #include "components/neighbours.hpp"
 #include "engine/neighbour_list.hpp"
+#include "engine/scratch.hpp"
 #include "components/particle.hpp"
 #include "components/shallow_water.hpp"
 #include "engine/error.hpp"
@@ -286,7 +287,12 @@ engine::pipeline simulation::make_pipeline(bool initialisation) {
   return recipe.build(registry_);
 }
 
-void add_solver_fluid_columns(engine::particle_store& fluid) {
+bool stores_correction_matrix(const output_config& out) {
+  return out.columns.empty() ||
+         std::find(out.columns.begin(), out.columns.end(), components::correction_matrix::label) != out.columns.end();
+}
+
+void add_solver_fluid_columns(engine::particle_store& fluid, bool correction_matrix) {
   fluid.add<mass>();
   fluid.add<step_start_x>();
   fluid.add<step_start_y>();
@@ -297,8 +303,6 @@ void add_solver_fluid_columns(engine::particle_store& fluid) {
   fluid.add<search_smoothing_length>();
   fluid.add<alpha>();
   fluid.add<continuity_rate>();
-  fluid.add<internal_accel_x>();
-  fluid.add<internal_accel_y>();
   fluid.add<accel_x>();
   fluid.add<accel_y>();
   fluid.add<bed_elevation>();
@@ -306,14 +310,13 @@ void add_solver_fluid_columns(engine::particle_store& fluid) {
   fluid.add<bed_gradient_y>();
   fluid.add<bed_curvature>();
   fluid.add<manning>();
-  fluid.add<correction_matrix>();
+  if (correction_matrix) fluid.add<components::correction_matrix>();
   fluid.add<grad_depth_x>();
   fluid.add<grad_depth_y>();
   fluid.add<grad_u_x>();
   fluid.add<grad_u_y>();
   fluid.add<grad_v_x>();
   fluid.add<grad_v_y>();
-  fluid.add_column<real>("surface_elevation");  // b + d, filled by the field output
 }
 
 void simulation::check_interrupt(const char* stage) const {
@@ -325,7 +328,7 @@ void simulation::create_sets(std::vector<initial_water>* init) {
   check_interrupt("fluid particles");
   generate_fluid(case_, fluid, init);
   check_interrupt("fluid particles");
-  add_solver_fluid_columns(fluid);
+  add_solver_fluid_columns(fluid, stores_correction_matrix(case_.output));
   {
     auto hs = fluid.get<search_smoothing_length>();
     auto h = fluid.get<smoothing_length>();
@@ -413,6 +416,10 @@ void simulation::initialise() {
     if (dry) fluid.erase(keep);
     if (fluid.size() == 0)
       throw engine::input_error(case_.path + ": no wet fluid particle (every [[fluid]] block is dry over the bed)");
+    // Only the depth fit reads the initial water again: without a fitted block it is freed before the
+    // initialisation pass (24 B per particle that would otherwise add to the pass's peak).
+    if (std::none_of(init.begin(), init.end(), [](const initial_water& w) { return w.fit; }))
+      std::vector<initial_water>().swap(init);
   }
   {
     auto h0 = fluid.get<reference_smoothing_length>();
@@ -500,6 +507,8 @@ std::size_t simulation::memory_bytes() {
       const auto& l = world_.get<engine::neighbour_list>(nl);
       b += (l.offset.capacity() + l.index.capacity()) * sizeof(std::uint32_t);
     }
+  // The work arrays the systems share between their runs (engine/scratch.hpp).
+  if (world_.has(engine::scratch_resource)) b += world_.get<engine::scratch>(engine::scratch_resource).bytes();
   return b;
 }
 

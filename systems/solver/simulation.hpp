@@ -49,9 +49,14 @@ solver_settings settings_from_case(const case_config& c);
 /// case file and the key (an unknown name lists the available plug-ins).
 void validate_plugins(const case_config& c, const engine::system_registry& registry);
 
+/// Whether the fluid set keeps the correction matrix L as a column: only where an output writes it
+/// (`output.columns` empty, i.e. every column, or naming it). The gradients system applies each L_i as it
+/// computes it and no system reads it back, so otherwise it is not stored (32 B per particle).
+bool stores_correction_matrix(const output_config& out);
+
 /// Registers the fluid columns the solver's systems use beyond those the generator fills (mass, density,
-/// depth, gradients, accelerations, bed values, ...).
-void add_solver_fluid_columns(engine::particle_store& fluid);
+/// depth, gradients, accelerations, bed values, ...), and the correction matrix where `correction_matrix`.
+void add_solver_fluid_columns(engine::particle_store& fluid, bool correction_matrix);
 
 /// A running simulation of one case.
 class simulation {
@@ -128,7 +133,8 @@ class simulation {
   /// Total fluid mass of this rank's owned particles, summed in id order (deterministic, and the same bits
   /// whatever the store's order).
   double total_mass();
-  /// Bytes held by every particle store and neighbour list (capacity), for memory reports.
+  /// Bytes held by every particle store, neighbour list and the systems' shared work arrays (engine/scratch.hpp;
+  /// capacity), for memory reports.
   std::size_t memory_bytes();
   /// Fluid particles this rank owns now (every rank's while gathered, on rank 0).
   std::size_t fluid_count() { return world_.set("fluid").owned(); }

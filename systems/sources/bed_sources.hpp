@@ -5,12 +5,12 @@
 ///   S_f,i = g n_i² |u_i| u_i / max(d_i, d_min,f)^{4/3}   (Manning friction, explicit).
 /// Lake at rest: a_int = g∇b gives a = 0 exactly.
 ///
-/// Reads:  fluid/internal_accel_x, internal_accel_y, velocity_x, velocity_y, depth, and (with a bed)
-///         bed_gradient_x, bed_gradient_y, bed_curvature, manning; solver/settings.
-/// Writes: fluid/accel_x, accel_y.
+/// Reads:  fluid/accel_x, accel_y (a_int, as internal_forces left them), velocity_x, velocity_y, depth, and
+///         (with a bed) bed_gradient_x, bed_gradient_y, bed_curvature, manning; solver/settings.
+/// Writes: fluid/accel_x, accel_y (a, in place: each row reads its a_int before writing its a).
 /// Phase:  sources.   Timing group: A(t).
 /// Choice (scheme.md §21.2): the friction exponent is 4/3 (the code's literal 1.33 is a rounding).
-/// Without bed particles (flat frictionless bed at b = 0) a = a_int.
+/// Without bed data (flat frictionless bed at b = 0) a = a_int: the columns are left as they are.
 
 #include "engine/system.hpp"
 

@@ -1,7 +1,9 @@
 // Proves that the counting sort yields a stable permutation with contiguous, correct cell ranges, that the
-// cell count stays bounded, and that a non-finite position is reported with the particle index.
+// cell count stays bounded, that a non-finite position is reported with the particle index, and that a grid
+// on arrays borrowed from the work-array pool bins alike and gives them back.
 #include <doctest/doctest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 
@@ -61,4 +63,34 @@ TEST_CASE("a NaN position is reported with its index") {
   std::vector<real> x{0, 1, std::nan(""), 3}, y{0, 0, 0, 0};
   engine::cell_grid g;
   CHECK_THROWS_WITH(g.build(x, y, real(1), *par, "set 'fluid'"), doctest::Contains("particle 2"));
+}
+
+TEST_CASE("a grid built on arrays borrowed from the pool bins alike and gives them back") {
+  for (auto b : test::all_backends()) {
+    CAPTURE(engine::backend_name(b));
+    auto par = engine::make_parallel(b, test::test_threads());
+    std::mt19937 rng(4);
+    std::uniform_real_distribution<double> u(0, 2);
+    std::vector<real> x(3000), y(3000);
+    for (std::size_t i = 0; i < x.size(); ++i) {
+      x[i] = static_cast<real>(u(rng));
+      y[i] = static_cast<real>(u(rng));
+    }
+    engine::cell_grid own;
+    own.build(x, y, real(0.1), *par);
+    engine::scratch pool;
+    for (int pass = 0; pass < 2; ++pass) {  // the second pass reuses what the first left in the slots
+      engine::cell_grid g;
+      g.borrow(pool);
+      g.build(x, y, real(0.1), *par);
+      CHECK(std::equal(g.order().begin(), g.order().end(), own.order().begin(), own.order().end()));
+      CHECK(std::equal(g.cell_start().begin(), g.cell_start().end(), own.cell_start().begin(),
+                       own.cell_start().end()));
+      CHECK(std::equal(g.keys().begin(), g.keys().end(), own.keys().begin(), own.keys().end()));
+      g.give_back(pool);
+      CHECK(g.order().empty());
+      CHECK(g.keys().empty());
+      CHECK(pool.bytes() >= (2 * x.size() + own.cell_start().size()) * sizeof(std::uint32_t));
+    }
+  }
 }

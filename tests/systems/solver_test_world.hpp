@@ -21,8 +21,9 @@
 
 namespace swsph::test {
 
-/// Adds the fluid set with every solver column (as simulation::initialise does) and `n` particles.
-inline engine::particle_store& add_fluid(engine::world& w, std::size_t n) {
+/// Adds the fluid set with every solver column (as simulation::initialise does) and `n` particles; the
+/// correction matrix (stored by the solver only for an output that writes it) where `correction_matrix`.
+inline engine::particle_store& add_fluid(engine::world& w, std::size_t n, bool correction_matrix = true) {
   using namespace components;
   auto& f = w.add_set("fluid");
   f.add<position_x>();
@@ -44,8 +45,6 @@ inline engine::particle_store& add_fluid(engine::world& w, std::size_t n) {
   f.add<reference_depth>();
   f.add<alpha>();
   f.add<continuity_rate>();
-  f.add<internal_accel_x>();
-  f.add<internal_accel_y>();
   f.add<accel_x>();
   f.add<accel_y>();
   f.add<bed_elevation>();
@@ -53,7 +52,7 @@ inline engine::particle_store& add_fluid(engine::world& w, std::size_t n) {
   f.add<bed_gradient_y>();
   f.add<bed_curvature>();
   f.add<manning>();
-  f.add<correction_matrix>();
+  if (correction_matrix) f.add<components::correction_matrix>();
   f.add<grad_depth_x>();
   f.add<grad_depth_y>();
   f.add<grad_u_x>();
@@ -106,7 +105,7 @@ inline void still_water(engine::particle_store& f, const std::vector<real>& x, c
   const auto m = f.get<mass>(), mref = f.get<reference_mass>(), h = f.get<smoothing_length>();
   const auto h0 = f.get<reference_smoothing_length>(), hs = f.get<search_smoothing_length>();
   const auto rho = f.get<density>(), dep = f.get<depth>(), d0 = f.get<reference_depth>();
-  const auto L = f.get<correction_matrix>();
+  const auto L = f.has(correction_matrix::label) ? f.get<correction_matrix>() : std::span<matrix2>{};
   for (std::size_t i = 0; i < f.size(); ++i) {
     px[i] = x[i];
     py[i] = y[i];
@@ -114,7 +113,7 @@ inline void still_water(engine::particle_store& f, const std::vector<real>& x, c
     rho[i] = st.water_density * d;
     m[i] = mref[i] = rho[i] * cell;
     h[i] = h0[i] = hs[i] = st.h_over_dx * spacing;
-    L[i] = matrix2::Identity();
+    if (!L.empty()) L[i] = matrix2::Identity();
   }
 }
 

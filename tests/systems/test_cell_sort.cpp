@@ -60,6 +60,8 @@ TEST_CASE("cell_sort re-sorts after a structural change only past new_fraction")
       s->prepare(p);
       s->run_step(w);
       CHECK(sort.sorts()[0] == 1);
+      // Between calls only the displacement baseline (x0, y0) is held: the sort's grid is freed.
+      CHECK(sort.held_bytes() == 2 * f.size() * sizeof(real));
       add_particles(f, 5, rng);  // 0.5 % new rows
       s->run_step(w);
       CHECK(sort.sorts()[0] == (fraction > 0 ? 1u : 2u));

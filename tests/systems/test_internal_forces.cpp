@@ -111,7 +111,7 @@ TEST_CASE("total momentum is conserved to round-off for every stabiliser, with a
         auto& f = put_cloud(w, c, st);
         state_pass(w, backend, threads, false, false);
         force_pass(w, backend, threads, false);
-        auto ax = f.get<internal_accel_x>(), ay = f.get<internal_accel_y>();
+        auto ax = f.get<accel_x>(), ay = f.get<accel_y>();
         double sx = 0, sy = 0, sabs = 0;
         for (std::size_t i = 0; i < n; ++i) {
           sx += double(c.m[i]) * ax[i];
@@ -148,7 +148,7 @@ TEST_CASE("a system's own stabiliser overrides the settings; none is the bare pr
       std::fill(f.get<velocity_y>().begin(), f.get<velocity_y>().end(), real(0));
     }
     force_pass(w, backend, threads, false, choice);
-    const auto ax = f.get<internal_accel_x>(), ay = f.get<internal_accel_y>(), D = f.get<continuity_rate>();
+    const auto ax = f.get<accel_x>(), ay = f.get<accel_y>(), D = f.get<continuity_rate>();
     return std::vector<std::vector<real>>{{ax.begin(), ax.end()}, {ay.begin(), ay.end()}, {D.begin(), D.end()}};
   };
   using systems::flux_choice;
@@ -324,7 +324,7 @@ TEST_CASE("still water next to a straight wall: first-row depth and force balanc
         CAPTURE(systems::stabiliser_name(stab));
         w.get<systems::solver_settings>(systems::settings_resource).stabiliser = stab;
         force_pass(w, backend, threads, true);
-        auto ay = f.get<internal_accel_y>();
+        auto ay = f.get<accel_y>();
         const double full = row_mean(ay, 0), full2 = row_mean(ay, 1), inner = row_absmax(ay, 5);
         force_pass(w, backend, threads, false);  // same state, images left out: the one-sided force
         const double one_sided = row_mean(ay, 0);

@@ -53,8 +53,8 @@ void load(engine::particle_store& f, const state& s) {
   cp(s.v, f.get<velocity_y>());
   cp(s.d, f.get<depth>());
   cp(s.nm, f.get<manning>());
-  cp(s.aix, f.get<internal_accel_x>());
-  cp(s.aiy, f.get<internal_accel_y>());
+  cp(s.aix, f.get<accel_x>());  // a_int, as internal_forces leaves it for bed_sources
+  cp(s.aiy, f.get<accel_y>());
   auto K = f.get<bed_curvature>();
   for (std::size_t i = 0; i < n; ++i) {
     K[i](0, 0) = s.kxx[i];

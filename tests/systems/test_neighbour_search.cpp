@@ -2,7 +2,9 @@
 // criterion (symmetric max-h, source h, target h), on random 1-D and 2-D clouds with widely varying h,
 // empty cells, particles on cell boundaries, one particle and zero particles, under every backend; and that
 // the system writes the lists it declares, around the depth predictor's h when asked; and that a builder
-// reused as the lists grow and shrink writes the same lists, in the same order, as a fresh one.
+// reused as the lists grow and shrink writes the same lists, in the same order, as a fresh one; and that a
+// build taking its grid and coordinate copies from the work-array pool (engine/scratch.hpp) writes the same
+// lists and leaves those arrays in the pool, not in the builder.
 #include <doctest/doctest.h>
 
 #include <algorithm>
@@ -80,6 +82,7 @@ pair_set listed(const engine::neighbour_list& nl) {
 void check_all(const cloud& s, const cloud& t, bool same) {
   for (auto b : test::all_backends()) {
     auto par = engine::make_parallel(b, test::test_threads());
+    engine::scratch pool;  // shared by the criteria in turn, as the step's systems share it
     for (auto c : {search_criterion::symmetric, search_criterion::source_h, search_criterion::target_h}) {
       CAPTURE(engine::backend_name(b));
       CAPTURE(static_cast<int>(c));
@@ -88,6 +91,16 @@ void check_all(const cloud& s, const cloud& t, bool same) {
       nb.build(*par, s.view(), t.view(), c, real(2), same, nl);
       REQUIRE(nl.sources() == s.x.size());
       CHECK(listed(nl) == brute(s, t, c, real(2), same));
+      // With the work-array pool: the same list, entry by entry, and the grid and copies are not held by
+      // the builder between builds but left in the pool's slots.
+      systems::neighbour_builder pooled;
+      engine::neighbour_list pl;
+      pooled.build(*par, s.view(), t.view(), c, real(2), same, pl, "targets", 1, 1, nullptr, &pool);
+      CHECK(pl.offset == nl.offset);
+      CHECK(pl.index == nl.index);
+      const std::size_t copies = 2 * t.x.size() * sizeof(real) + 2 * t.x.size() * sizeof(std::uint32_t);
+      CHECK(pooled.held_bytes() + copies <= nb.held_bytes());
+      CHECK(pool.bytes() >= copies);
     }
   }
 }

@@ -91,7 +91,7 @@ wall_result wall_case(double delta, double c, double dv, systems::stabiliser_kin
     test::run_pipeline(w, p, backend, threads);
   };
   wall_result r{1e30, -1e30, 0, 0};
-  auto ay = f.get<internal_accel_y>();
+  auto ay = f.get<accel_y>();
   auto dep = f.get<depth>();
   double d1 = 0, d6 = 0;
   force(true);
@@ -140,7 +140,7 @@ slope_result slope_case(double s, bool surface, systems::stabiliser_kind stab, e
   engine::pipeline p;  // the next step's start: forces
   p.emplace<systems::internal_forces>(true, std::nullopt, false, surface);
   test::run_pipeline(w, p, backend, threads);
-  auto ax = f.get<internal_accel_x>();
+  auto ax = f.get<accel_x>();
   const double gs = double(st.gravity) * s;
   slope_result r{0, 0};
   for (int i = 20; i < 40; ++i) {

@@ -190,7 +190,7 @@ constexpr std::array keys{
 
   key_entry{"output", "vtu", "bool, true", "write fluid_NNNN.vtu and fluid.pvd"},
   key_entry{"output", "vtu_times", "[t, ...] s, every output", "the output stops that write VTU files"},
-  key_entry{"output", "columns", "[name, ...], particle_id depth surface_elevation velocity_x velocity_y bed_elevation smoothing_length mass density area", "fluid columns of the VTU and particle CSV files ([] = all)"},
+  key_entry{"output", "columns", "[name, ...], particle_id depth surface_elevation velocity_x velocity_y bed_elevation smoothing_length mass density area", "fluid columns of the VTU and particle CSV files ([] = all; surface_elevation and area are computed at each output; correction_matrix is kept only when named or with [])"},
   key_entry{"output", "walls", "bool, false", "also write the virtual particles once (virtual.vtu)"},
   key_entry{"output", "raster_cell", "m, 0", "2-D: ESRI ASCII depth/speed rasters at each VTU time and their maxima (0 = none)"},
   key_entry{"output", "gauge_columns", "[name, ...]", "extra fluid columns (e.g. a plug-in's) sampled at every gauge: <gauge>_<column> in gauges.csv"},
