@@ -29,7 +29,14 @@
 /// Put after a pair loop's lambda parameters: everything it calls is inlined into it. GCC keeps the lane
 /// generator of `gather` out of line in a loop with many gathers (measured: 6 % of the DBDB step in calls
 /// from internal_forces, each passing the vector through memory).
+/// Not under AddressSanitizer (scripts/sanitize.sh): there flattening the pair loops, with everything their
+/// kernels, evaluators and gathers call, made internal_forces.cpp alone take over 40 CPU-minutes to compile
+/// (ASan's and UBSan's instrumentation of one huge function per instantiation), most of CI's time.
+#if defined(__SANITIZE_ADDRESS__)
+#define SWSPH_SIMD_FLATTEN
+#else
 #define SWSPH_SIMD_FLATTEN __attribute__((flatten))
+#endif
 
 namespace swsph::engine {
 
