@@ -207,7 +207,7 @@ void depth_newton::run(engine::step_context& ctx) {
             const std::uint32_t end = ff.offset[i + 1];
             const std::uint32_t* index = ff.index.data();
             // The bound of this step (smoothing_length_cap.hpp): the minimum-depth cap, and at most
-            // h_growth_limit times the predicted h.
+            // h_growth_limit times the larger of the starting and predicted h.
             const real hcap = smoothing_length_bound(st, h0[i], d0[i], h_pred[i]);
             real r_i = rho[i], h_i = law(i, r_i);
             // At the cap h no longer follows ρ, so S does not depend on ρ and the exact Newton step for

@@ -12,29 +12,14 @@
 #include "components/shallow_water.hpp"
 #include "engine/error.hpp"
 #include "systems/output/particle_csv.hpp"
+#include "test_files.hpp"
 #include "test_support.hpp"
 
 using namespace swsph;
 using namespace swsph::components;
 using swsph::test::scratch_dir;
-using swsph::test::slurp;
 
 namespace {
-
-/// The cells of each line of a CSV file.
-std::vector<std::vector<std::string>> read_csv(const std::filesystem::path& p) {
-  std::vector<std::vector<std::string>> rows;
-  std::istringstream in(slurp(p));
-  std::string line;
-  while (std::getline(in, line)) {
-    std::vector<std::string> cells;
-    std::istringstream ls(line);
-    std::string cell;
-    while (std::getline(ls, cell, ',')) cells.push_back(cell);
-    rows.push_back(cells);
-  }
-  return rows;
-}
 
 /// Five fluid particles with positions, depth, a float plug-in column, a byte column and a matrix, with
 /// values that need every digit; the particle of row 1 erased so ids differ from rows.
@@ -79,7 +64,7 @@ TEST_CASE("write_particles_csv: header and exact values of the named columns") {
                                {"particle_id", "depth", "area", "pollutant", "region", "correction_matrix"},
                                derived);
   CHECK_FALSE(std::filesystem::exists(file.string() + ".tmp"));
-  const auto rows = read_csv(file);
+  const auto rows = test::read_csv_cells(file.string());
   REQUIRE(rows.size() == 1 + s.size());
   CHECK(rows[0] == std::vector<std::string>{"x", "y", "particle_id", "depth", "area", "pollutant", "region",
                                             "correction_matrix_xx", "correction_matrix_xy",
@@ -114,7 +99,7 @@ TEST_CASE("write_particles_csv: an empty list writes every column, then the deri
   std::vector<real> area(s.size(), real(1));
   const std::vector<systems::derived_column> derived{{"area", area}};
   systems::write_particles_csv((dir / "all.csv").string(), s, {}, derived);
-  const auto header = read_csv(dir / "all.csv").at(0);
+  const auto header = test::read_csv_cells((dir / "all.csv").string()).at(0);
   for (const auto& c :
        {"position_x", "position_y", "particle_id", "depth", "pollutant", "region", "correction_matrix_yy"})
     CHECK_MESSAGE(std::count(header.begin(), header.end(), c) == 1, c);

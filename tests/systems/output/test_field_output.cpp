@@ -15,6 +15,7 @@
 #include "components/shallow_water.hpp"
 #include "systems/output/field_output.hpp"
 #include "systems/solver/simulation.hpp"
+#include "test_files.hpp"
 #include "test_support.hpp"
 
 using namespace swsph;
@@ -37,17 +38,13 @@ struct csv_table {
 };
 
 csv_table read_csv(const fs::path& path) {
-  std::ifstream f(path);
-  REQUIRE(f);
+  const auto cells = test::read_csv_cells(path.string());
+  REQUIRE_FALSE(cells.empty());
   csv_table t;
-  std::string line, cell;
-  std::getline(f, line);
-  std::istringstream h(line);
-  while (std::getline(h, cell, ',')) t.header.push_back(cell);
-  while (std::getline(f, line)) {
+  t.header = cells[0];
+  for (std::size_t k = 1; k < cells.size(); ++k) {
     std::vector<real> row;
-    std::istringstream r(line);
-    while (std::getline(r, cell, ',')) {
+    for (const auto& cell : cells[k]) {
       real v = 0;
       std::from_chars(cell.data(), cell.data() + cell.size(), v);
       row.push_back(v);
