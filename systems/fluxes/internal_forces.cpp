@@ -64,7 +64,8 @@ template <class Kernel, class Stab, bool Muscl>
 void force_loop(engine::parallel& par, const fluid_view& f, const engine::neighbour_list& ff,
                 const engine::neighbour_list* fv, const virtual_view& vv, const buffer_view& bv,
                 const solver_settings& st,
-                std::span<const real> wave, std::span<const real> pcoef, std::span<real> ax, std::span<real> ay,
+                std::span<const real> wave, std::span<const real> pcoef, std::span<const real> volume,
+                std::span<real> ax, std::span<real> ay,
                 std::span<real> D, std::size_t owned) {
   const Kernel kern;
   const Stab stab;
@@ -101,8 +102,9 @@ void force_loop(engine::parallel& par, const fluid_view& f, const engine::neighb
       const vreal uj = engine::gather(f.u, b), vj = engine::gather(f.v, b), dj = engine::gather(f.d, b);
       pair_state_t<vreal> s;
       s.r = r;
-      s.ex = dx / r;
-      s.ey = dy / r;
+      const vreal ir = real(1) / r;  // one division for e_ij
+      s.ex = dx * ir;
+      s.ey = dy * ir;
       if constexpr (Muscl) {
         auto proj = [&](std::span<const real> gx, std::span<const real> gy, real gxi, real gyi, vreal& pi_, vreal& pj_) {
           pi_ = gxi * dx + gyi * dy;
@@ -134,7 +136,7 @@ void force_loop(engine::parallel& par, const fluid_view& f, const engine::neighb
       const vreal coef = mj * (c.ci * dwi + c.cj * dwj);
       stdx::where(pair, vax) -= coef * s.ex;
       stdx::where(pair, vay) -= coef * s.ey;
-      stdx::where(pair, vD) += mj / rho_j * ((ui - uj) * s.ex + (vi - vj) * s.ey) * dwi;
+      stdx::where(pair, vD) += engine::gather(volume, b) * ((ui - uj) * s.ex + (vi - vj) * s.ey) * dwi;
     }
     real axi = stdx::reduce(vax), ayi = stdx::reduce(vay), Di = stdx::reduce(vD);
     // A one-way source (mirror image or buffer particle): kernel h_i for both halves, no reconstruction,
@@ -146,8 +148,9 @@ void force_loop(engine::parallel& par, const fluid_view& f, const engine::neighb
       const real dw = kern.dw(r, hi, dim);
       pair_state s;
       s.r = r;
-      s.ex = dx / r;
-      s.ey = dy / r;
+      const real ir = real(1) / r;  // as for the fluid pairs
+      s.ex = dx * ir;
+      s.ey = dy * ir;
       s.ulx = us;
       s.uly = vs;
       s.urx = f.u[i];
@@ -226,11 +229,13 @@ void internal_forces::run(engine::step_context& ctx) {
   // every row (halo rows are neighbours too); the pair loop computes the owned rows.
   const std::size_t n = f.x.size(), owned = ctx.owned("fluid");
   auto& pool = ctx.write_resource<engine::scratch>(engine::scratch_resource);
-  engine::scratch_vector<real> wave_buf(&pool, 0), pcoef_buf(&pool, 1);
+  engine::scratch_vector<real> wave_buf(&pool, 0), pcoef_buf(&pool, 1), volume_buf(&pool, 2);
   auto& wave = wave_buf.v;
   auto& pcoef = pcoef_buf.v;
+  auto& volume = volume_buf.v;  // V = m/ρ: the division the pair loop made per pair, once per row
   wave.resize(n);
   pcoef.resize(n);
+  volume.resize(n);
   // A particle is bounded (∂h/∂ρ = 0) where depth_newton held its h below the law's h(ρ): at the minimum-depth
   // cap or the growth bound (smoothing_length_cap.hpp); at the cap itself also when h(ρ) lies just below it.
   const real dm = static_cast<real>(st.dim), near = 1 - real(1e-6);
@@ -241,6 +246,7 @@ void internal_forces::run(engine::step_context& ctx) {
     const bool bounded = hi >= near * smoothing_length_cap(st, f.h0[i], d0[i]) ||
                          hi < near * law_smoothing_length(st.dim, f.h0[i], st.water_density * d0[i], f.rho[i]);
     pcoef[i] = dm / (safe_alpha(f.al[i], f.rho[i], dm, bounded) * f.rho[i]);
+    volume[i] = f.m[i] / f.rho[i];
   });
   const stabiliser_kind stabiliser = choice_ ? choice_->stabiliser : st.stabiliser;
   // Nothing reads the reconstruction without a stabiliser, so MUSCL is skipped there.
@@ -250,9 +256,9 @@ void internal_forces::run(engine::step_context& ctx) {
     auto go = [&](auto stab) {
       using S = decltype(stab);
       if (muscl)
-        force_loop<K, S, true>(ctx.par(), f, ff, fv, vv, bv, st, wave, pcoef, ax, ay, D, owned);
+        force_loop<K, S, true>(ctx.par(), f, ff, fv, vv, bv, st, wave, pcoef, volume, ax, ay, D, owned);
       else
-        force_loop<K, S, false>(ctx.par(), f, ff, fv, vv, bv, st, wave, pcoef, ax, ay, D, owned);
+        force_loop<K, S, false>(ctx.par(), f, ff, fv, vv, bv, st, wave, pcoef, volume, ax, ay, D, owned);
     };
     switch (stabiliser) {
       case stabiliser_kind::artificial_viscosity: go(artificial_viscosity{}); break;

@@ -91,7 +91,7 @@ void gradients::run(engine::step_context& ctx) {
         const real r = std::sqrt(r2);
         const real dw = kern.dw(r, h[i], dim);
         a -= mj * r * dw;
-        const real wx = dw * dx / r, wy = dw * dy / r;
+        const real dwr = dw / r, wx = dwr * dx, wy = dwr * dy;  // as for the fluid pairs
         M(0, 0) -= Vj * wx * dx;
         M(0, 1) -= Vj * wx * dy;
         M(1, 0) -= Vj * wy * dx;
@@ -121,7 +121,7 @@ void gradients::run(engine::step_context& ctx) {
           const vreal dw = decltype(kern)::dw_inv(r, ih, dim);
           const vreal mj = engine::gather(m, b), Vj = mj / engine::gather(rho, b);
           stdx::where(in, va) -= mj * r * dw;
-          const vreal wx = dw * dx / r, wy = dw * dy / r;
+          const vreal dwr = dw / r, wx = dwr * dx, wy = dwr * dy;  // one division for both
           stdx::where(in, m00) -= Vj * wx * dx;
           stdx::where(in, m01) -= Vj * wx * dy;
           stdx::where(in, m10) -= Vj * wy * dx;
