@@ -74,8 +74,8 @@ struct cell_groups {
 };
 
 /// A cell's answers, from the cache or asked of the partition.
-const partition_cells::cell& cell_at(const decomposition& d, partition_cells* cache, partition_cells& local,
-                                     double side, std::uint64_t key) {
+partition_cells::cell& cell_at(const decomposition& d, partition_cells* cache, partition_cells& local, double side,
+                               std::uint64_t key) {
   const double x0 = lattice_corner(key >> 32, side), y0 = lattice_corner(key & 0xffffffffu, side);
   return (cache ? *cache : local).at(d, side, key, x0, y0);
 }
@@ -85,13 +85,15 @@ bool other_than(const std::vector<int>& ranks, int rank) {
 }
 }  // namespace
 
+double inner_radius(double side) { return side * std::exp2(-0.25) * (1 - 1e-9); }
+
 double lattice_side(double radius) {
   if (!(radius > 0)) return 1.0;
   return std::exp2(std::ceil(4 * std::log2(radius)) / 4);
 }
 
-const partition_cells::cell& partition_cells::at(const decomposition& d, double s, std::uint64_t key, double x0,
-                                                 double y0) {
+partition_cells::cell& partition_cells::at(const decomposition& d, double s, std::uint64_t key, double x0,
+                                           double y0) {
   if (partitions != d.partitions() || side != s) {
     cells.clear();
     partitions = d.partitions();
@@ -103,8 +105,56 @@ const partition_cells::cell& partition_cells::at(const decomposition& d, double 
   // margin covers the rounding of the index.)
   const double e = 1e-9 * s;
   cell c{d.ranks_meeting(x0 - e, y0 - e, x0 + s + e, y0 + s + e),
-         d.ranks_meeting(x0 - s, y0 - s, x0 + 2 * s, y0 + 2 * s)};
+         d.ranks_meeting(x0 - s, y0 - s, x0 + 2 * s, y0 + 2 * s), {}};
   return cells.emplace(key, std::move(c)).first->second;
+}
+
+namespace {
+/// Sub-cell k of a cell: its lower corner and side.
+struct sub_box {
+  double x0, y0, q;
+};
+sub_box sub_of(double side, int k, double x0, double y0) {
+  const double q = side / partition_cells::subdivisions;
+  return {x0 + (k / partition_cells::subdivisions) * q, y0 + (k % partition_cells::subdivisions) * q, q};
+}
+/// The sub-cell of a point in the cell of lower corner (x0, y0) (clamped: rounding may put a point on an edge
+/// a hair outside; the boxes' margins cover it).
+int sub_index(double x, double y, double side, double x0, double y0) {
+  constexpr int n = partition_cells::subdivisions;
+  const double q = side / n;
+  const int a = std::clamp(static_cast<int>(std::floor((x - x0) / q)), 0, n - 1);
+  const int b = std::clamp(static_cast<int>(std::floor((y - y0) / q)), 0, n - 1);
+  return a * n + b;
+}
+}  // namespace
+
+const partition_cells::sub& partition_cells::sub_in(const decomposition& d, cell& c, double s, int k, double x0,
+                                                    double y0) {
+  if (c.subs.empty()) c.subs.resize(subdivisions * subdivisions);
+  auto& u = c.subs[static_cast<std::size_t>(k)];
+  if (!u.has_in) {
+    const auto b = sub_of(s, k, x0, y0);
+    const double e = 1e-9 * s;
+    u.in = d.ranks_meeting(b.x0 - e, b.y0 - e, b.x0 + b.q + e, b.y0 + b.q + e);
+    u.has_in = true;
+  }
+  return u;
+}
+
+const partition_cells::sub& partition_cells::sub_halo(const decomposition& d, cell& c, double s, int k, double x0,
+                                                      double y0) {
+  if (c.subs.empty()) c.subs.resize(subdivisions * subdivisions);
+  auto& u = c.subs[static_cast<std::size_t>(k)];
+  if (!u.has_halo) {
+    const auto b = sub_of(s, k, x0, y0);
+    const double e = 1e-9 * s;
+    u.outer = d.ranks_meeting(b.x0 - s - e, b.y0 - s - e, b.x0 + b.q + s + e, b.y0 + b.q + s + e);
+    const double lo = inner_radius(s);
+    u.inner = d.ranks_meeting(b.x0 + b.q + e - lo, b.y0 + b.q + e - lo, b.x0 - e + lo, b.y0 - e + lo);
+    u.has_halo = true;
+  }
+  return u;
 }
 
 void owners_and_halo(const decomposition& d, int rank, int ranks, std::span<const double> x,
@@ -114,22 +164,52 @@ void owners_and_halo(const decomposition& d, int rank, int ranks, std::span<cons
   owner.assign(n, rank);
   if (rows_to) rows_to->assign(static_cast<std::size_t>(ranks), {});
   if (ranks == 1 || n == 0) return;
-  const double c = lattice_side(radius);
+  // Owners alone: the cells the cache holds, when it holds some of this partition (any side gives the same
+  // owners, and a halo radius that moved to the next side would clear them for nothing).
+  const bool kept = cache && cache->partitions == d.partitions() && cache->side > 0;
+  const double c = !rows_to && kept ? cache->side : lattice_side(radius);
   cell_groups g;
   g.build(x, y, c);
   partition_cells local;
+  // Sub-cells only with a cache (their answers pay off over the steps that keep them); the inner boxes only
+  // for a radius above the one they are made for (lattice_side's; always, but for rounding).
+  const bool subs = cache != nullptr, inner_holds = subs && radius >= inner_radius(c);
   for (std::size_t k = 0; k + 1 < g.start.size(); ++k) {
-    // A cell the partition does not cut has one owner; otherwise each point asks. A point's box of
-    // half-width radius ≤ c lies in its cell widened by c: where that meets no other part, no point is sent.
-    const auto& cell = cell_at(d, cache, local, c, g.key[k]);
+    // A cell the partition does not cut has one owner; otherwise its sub-cell, or the point itself, asks. A
+    // point's box of half-width radius ≤ c lies in its cell widened by c: where that meets no other part, no
+    // point is sent.
+    auto& cell = cell_at(d, cache, local, c, g.key[k]);
+    const double x0 = lattice_corner(g.key[k] >> 32, c), y0 = lattice_corner(g.key[k] & 0xffffffffu, c);
     for (auto m = g.start[k]; m < g.start[k + 1]; ++m) {
       const auto i = g.order[m];
-      owner[i] = cell.in.size() == 1 ? cell.in[0] : d.owner_of(x[i], y[i]);
+      if (cell.in.size() == 1) {
+        owner[i] = cell.in[0];
+        continue;
+      }
+      if (subs) {
+        const auto& u = cache->sub_in(d, cell, c, sub_index(x[i], y[i], c, x0, y0), x0, y0);
+        if (u.in.size() == 1) {
+          owner[i] = u.in[0];
+          continue;
+        }
+      }
+      owner[i] = d.owner_of(x[i], y[i]);
     }
     if (rows_to && other_than(cell.near, rank))
       for (auto m = g.start[k]; m < g.start[k + 1]; ++m) {
         const auto i = g.order[m];
         if (owner[i] != rank) continue;  // leaves: its new owner sends its halo copies
+        if (subs) {
+          // The point's halo box lies in the sub-cell's outer box and holds its inner one: the ranks that
+          // meet both are those that meet the point's box.
+          const auto& u = cache->sub_halo(d, cell, c, sub_index(x[i], y[i], c, x0, y0), x0, y0);
+          if (!other_than(u.outer, rank)) continue;
+          if (inner_holds && u.inner == u.outer) {
+            for (int r : u.outer)
+              if (r != rank) (*rows_to)[static_cast<std::size_t>(r)].push_back(i);
+            continue;
+          }
+        }
         for (int r : d.ranks_meeting(x[i] - radius, y[i] - radius, x[i] + radius, y[i] + radius))
           if (r != rank) (*rows_to)[static_cast<std::size_t>(r)].push_back(i);
       }
@@ -145,7 +225,11 @@ double crossing_reach(const decomposition& d, int rank, int ranks, std::span<con
   double top = 0;
   for (std::size_t i = 0; i < n; ++i) top = std::max(top, reach[i]);
   if (!(top > 0)) return 0;
-  const double c = lattice_side(top);
+  // The cells the cache holds while their side still covers every reach and is not much wider (the largest
+  // reach, a thin front's, moves from step to step; each new side would ask every cell again).
+  const bool kept = cache && cache->partitions == d.partitions() && cache->side >= top &&
+                    cache->side <= top * std::sqrt(2.0);
+  const double c = kept ? cache->side : lattice_side(top);
   cell_groups g;
   g.build(x, y, c);
   partition_cells local;

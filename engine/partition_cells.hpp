@@ -18,27 +18,51 @@ namespace swsph::engine {
 
 /// Cached answers of a partition for the cells of one lattice.
 struct partition_cells {
+  /// Sub-cells per cell side: a cell the partition cuts, or whose neighbourhood meets another part, is asked
+  /// again per sub-cell (side / subdivisions), once, when a point first falls in it.
+  static constexpr int subdivisions = 4;
+  /// A sub-cell's answers, each asked when first needed: `in`, the ranks meeting the sub-cell (slightly
+  /// widened); `outer`, those meeting it widened by the cell side (every halo box of a point in it, of a radius
+  /// the lattice is for, lies inside); `inner`, those meeting the box that every such halo box contains (the
+  /// sub-cell widened by side·2^(-1/4) less its own side: lattice_side gives a radius above side·2^(-1/4)).
+  struct sub {
+    bool has_in = false, has_halo = false;
+    std::vector<int> in, outer, inner;
+  };
   /// A cell's answers: the ranks meeting the cell (slightly widened against rounding) and the ranks meeting
-  /// the cell widened by its side on every edge.
+  /// the cell widened by its side on every edge; its sub-cells (subdivisions², row by row in y) once one is
+  /// asked.
   struct cell {
     std::vector<int> in, near;
+    std::vector<sub> subs;
   };
   std::uint64_t partitions = ~std::uint64_t(0);  ///< decomposition::partitions() the answers belong to
   double side = 0;                               ///< the lattice's cell side
   std::unordered_map<std::uint64_t, cell> cells; ///< by lattice key
   /// The cell of key `key` (lower corner (x0, y0)), asked of `d` if not kept yet. Clears the cache when the
   /// partition or the side changed.
-  const cell& at(const decomposition& d, double side, std::uint64_t key, double x0, double y0);
+  cell& at(const decomposition& d, double side, std::uint64_t key, double x0, double y0);
+  /// Sub-cell `k` (0 .. subdivisions² − 1: x index · subdivisions + y index) of cell `c` (lower corner (x0, y0),
+  /// side `side`), its `in` answer asked of `d` if not kept yet.
+  const sub& sub_in(const decomposition& d, cell& c, double side, int k, double x0, double y0);
+  /// The same, its `outer` and `inner` answers asked if not kept yet.
+  const sub& sub_halo(const decomposition& d, cell& c, double side, int k, double x0, double y0);
 };
 
 /// The lattice side for a radius: the smallest 2^(k/4) ≥ radius (1 for radius ≤ 0).
 double lattice_side(double radius);
+/// The radius the sub-cells' inner boxes are made for: a hair below side·2^(-1/4), so every radius whose
+/// lattice_side is `side` is above it.
+double inner_radius(double side);
 
 /// The owner of every point and, for the points within `radius` of another rank's part, those ranks (the
 /// halo destinations of halo_destinations with one radius), from one query of the partition per cell of the
 /// lattice (lattice_side(radius); kept in `cache` between calls when given) and per point only in the cells
 /// the partition cuts or whose neighbourhood meets another part: what each point's own queries give, at a
-/// fraction of their cost. `owner` and `rows_to` are overwritten; rows_to[r] ascending.
+/// fraction of their cost. With a cache, the cells the partition cuts or whose neighbourhood meets another part
+/// are answered per sub-cell (kept there): a point asks itself only where its sub-cell's answers leave its own
+/// open (a sub-cell the partition cuts, for the owner; a sub-cell whose outer and inner answers differ, for the
+/// halo). `owner` and `rows_to` are overwritten; rows_to[r] ascending.
 void owners_and_halo(const decomposition& d, int rank, int ranks, std::span<const double> x,
                      std::span<const double> y, double radius, std::vector<int>& owner,
                      std::vector<std::vector<std::uint32_t>>* rows_to, partition_cells* cache = nullptr);

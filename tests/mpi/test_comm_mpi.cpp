@@ -222,6 +222,15 @@ TEST_CASE("owners, halo destinations and crossing reaches by lattice cells: each
       CHECK(crossing_reach(*d, c.rank(), c.size(), x, y, reach, pass ? &reach_cache : nullptr) == widest);
     }
     CHECK(!cache.cells.empty());
+    // The cells near the cut answered per sub-cell, some of them for the owners (the cut cells), some for the
+    // halo; the owners and halo above are those of the points' own queries all the same.
+    CHECK(std::any_of(cache.cells.begin(), cache.cells.end(), [](const auto& kc) {
+      return std::any_of(kc.second.subs.begin(), kc.second.subs.end(), [](const auto& u) { return u.has_in; });
+    }));
+    CHECK(std::any_of(cache.cells.begin(), cache.cells.end(), [](const auto& kc) {
+      return std::any_of(kc.second.subs.begin(), kc.second.subs.end(),
+                         [](const auto& u) { return u.has_halo && u.inner == u.outer && u.outer.size() > 1; });
+    }));
     CHECK(cache.side == lattice_side(radius));
     CHECK(cache.side >= radius);
     CHECK(cache.side < 1.2 * radius);
