@@ -56,6 +56,19 @@ class access {
     structural_sets_.emplace_back(set);
     return *this;
   }
+  /// Structural on `set` only to append halo rows, copies of other ranks' rows (engine/halo_exchange.hpp,
+  /// extend_halo): a barrier as with structural(), but the rows already there change only in the columns it
+  /// declares written (a halo refresh after it sends those: engine::limit_halo_refreshes).
+  access& appends_halo(std::string_view set) {
+    halo_append_sets_.emplace_back(set);
+    return structural(set);
+  }
+  /// Whether the system is structural on `set` only through appends_halo.
+  bool only_appends_halo(std::string_view set) const {
+    for (const auto& s : halo_append_sets_)
+      if (s == set) return true;
+    return false;
+  }
 
   /// All declared entries (a key appears once; write wins over read).
   const std::vector<access_entry>& entries() const { return entries_; }
@@ -73,6 +86,7 @@ class access {
   bool structural_covers(std::string_view key) const;
   std::vector<access_entry> entries_;
   std::vector<std::string> structural_sets_;
+  std::vector<std::string> halo_append_sets_;
 };
 
 }  // namespace swsph::engine

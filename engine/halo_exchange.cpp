@@ -9,6 +9,7 @@
 #include <stdexcept>
 
 #include "engine/access.hpp"
+#include "engine/pipeline.hpp"
 #include "engine/step_context.hpp"
 #include "engine/world.hpp"
 
@@ -96,6 +97,13 @@ void halo_migrate::run(step_context& ctx) {
 
 void halo_refresh::declare(access& a) const { a.structural(set_).write_resource(distributed_resource); }
 
+std::string halo_refresh::detail() const {
+  if (!columns_) return "every column";
+  std::string d = "ids";
+  for (const auto& c : *columns_) d += ", " + c;
+  return d;
+}
+
 void halo_refresh::run(step_context& ctx) {
   auto& run = ctx.write_resource<distributed_run>(distributed_resource);
   auto& comm = *run.comm;
@@ -104,9 +112,14 @@ void halo_refresh::run(step_context& ctx) {
   if (run.halo_rows_to.size() != n) throw std::logic_error(name_ + ": no halo was built");
   std::vector<std::string> send(n);
   exchange_stats st;
+  if (columns_) {
+    present_.clear();
+    for (const auto& c : *columns_)
+      if (s.has(c)) present_.push_back(c);
+  }
   for (std::size_t r = 0; r < n; ++r)
     if (!run.halo_rows_to[r].empty()) {
-      send[r] = s.pack_rows(run.halo_rows_to[r]);
+      send[r] = columns_ ? s.pack_rows(run.halo_rows_to[r], present_) : s.pack_rows(run.halo_rows_to[r]);
       st.rows_sent += run.halo_rows_to[r].size();
       st.bytes_sent += send[r].size();
       ++st.peers;
@@ -131,6 +144,41 @@ void halo_refresh::run(step_context& ctx) {
       if (w[owned + k] != before_[k]) run.changed.push_back(static_cast<std::uint32_t>(owned + k));
   }
   ctx.report("halo_bytes", static_cast<double>(st.bytes_received));
+}
+
+void limit_halo_refreshes(pipeline& p, std::string_view set) {
+  const std::string prefix = std::string(set) + "/";
+  // The columns written since the last exchange (nullopt: unknown, every column).
+  std::optional<std::vector<std::string>> written;
+  for (const auto k : p.order()) {
+    const auto& node = p.nodes()[k];
+    auto* sys = node.sys.get();
+    if (auto* r = dynamic_cast<halo_refresh*>(sys); r && r->set() == set) {
+      if (written) std::sort(written->begin(), written->end());
+      r->limit_to(written);
+      written.emplace();
+      continue;
+    }
+    if (auto* b = dynamic_cast<halo_build*>(sys); b && b->set() == set) {
+      written.emplace();
+      continue;
+    }
+    if (auto* c = dynamic_cast<halo_copy*>(sys); c && c->set() == set) {
+      written.emplace();
+      continue;
+    }
+    const auto& structural = node.acc.structural_sets();
+    if (std::find(structural.begin(), structural.end(), set) != structural.end() && !node.acc.only_appends_halo(set)) {
+      written.reset();
+      continue;
+    }
+    if (!written) continue;
+    for (const auto& e : node.acc.entries())
+      if (e.mode == access_mode::write && e.key.starts_with(prefix)) {
+        auto column = e.key.substr(prefix.size());
+        if (std::find(written->begin(), written->end(), column) == written->end()) written->push_back(std::move(column));
+      }
+  }
 }
 
 void halo_drop::declare(access& a) const { a.structural(set_); }

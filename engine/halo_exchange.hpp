@@ -12,9 +12,11 @@
 ///     halo_rows, halo_bytes (received). (A load_balance system, engine/load_balance.hpp, may come first.)
 ///     The reach may cover only the pairs the search admits; a pass that grows a reach past R within the step
 ///     (depth_newton's list growth) calls extend_halo, which sends the rows the larger radius adds.
-///   halo_refresh (structural, placed by name after the pass whose results halo rows must show): every
-///     column of the halo rows overwritten with their owners' current values (the same rows as the build);
-///     the halo rows whose `watch` column that changed are listed in distributed_run::changed.
+///   halo_refresh (structural, placed by name after the pass whose results halo rows must show): the halo
+///     rows overwritten with their owners' current values (the same rows as the build): every column, or,
+///     after limit_halo_refreshes, only those the systems since the last halo exchange declare written (the
+///     others are still the owners' on every rank); the halo rows whose `watch` column that changed are
+///     listed in distributed_run::changed.
 ///   halo_drop (structural): removes the halo rows, so the time step, integration, commands, wall checks and
 ///     output see owned rows only.
 ///   halo_copy (structural, before the systems of a plug-in that runs over MPI, after the integration): copies
@@ -28,6 +30,7 @@
 
 #include <functional>
 #include <memory>
+#include <optional>
 #include <span>
 #include <string>
 #include <string_view>
@@ -35,6 +38,7 @@
 
 #include "engine/comm.hpp"
 #include "engine/decomposition.hpp"
+#include "engine/pipeline.hpp"
 #include "engine/real.hpp"
 #include "engine/row_exchange.hpp"
 #include "engine/system.hpp"
@@ -110,6 +114,8 @@ class halo_build final : public system {
   halo_build(std::string set, std::string x, std::string y, std::vector<std::string> reach_columns,
              reach_function reach);
   std::string name() const override { return "halo_build"; }
+  /// The set it builds the halo of.
+  const std::string& set() const { return set_; }
   engine::phase phase() const override { return engine::phase::neighbours; }
   timing_group group() const override { return timing_group::search; }
   void declare(access& a) const override;
@@ -133,14 +139,31 @@ class halo_refresh final : public system {
       : name_(std::move(name)), set_(std::move(set)), watch_(std::move(watch)), phase_(p) {}
   std::string name() const override { return name_; }
   engine::phase phase() const override { return phase_; }
+  std::string detail() const override;
   void declare(access& a) const override;
   void run(step_context& ctx) override;
+  /// The set it refreshes.
+  const std::string& set() const { return set_; }
+  /// Refreshes only the ids and these columns (those the set lacks are left out), or every column (nullopt,
+  /// the default).
+  void limit_to(std::optional<std::vector<std::string>> columns) { columns_ = std::move(columns); }
+  /// The columns it refreshes (nullopt: every column).
+  const std::optional<std::vector<std::string>>& columns() const { return columns_; }
 
  private:
   std::string name_, set_, watch_;
   engine::phase phase_;
+  std::optional<std::vector<std::string>> columns_;
+  std::vector<std::string> present_;
   std::vector<real> before_;
 };
+
+/// Limits every halo_refresh of `set` in the built pipeline `p` to the columns of `set` written (declared
+/// writes) by the systems between the last halo exchange before it in the serial order (halo_build,
+/// halo_copy or another halo_refresh) and itself: the other columns of the halo rows still hold their owners'
+/// values on every rank. A structural system of the set between them (other than one that only appends halo
+/// rows, access::appends_halo), or no exchange before it, leaves it refreshing every column.
+void limit_halo_refreshes(pipeline& p, std::string_view set);
 
 /// Removes the halo rows of one set.
 class halo_drop final : public system {
@@ -164,6 +187,8 @@ class halo_copy final : public system {
  public:
   halo_copy(std::string set, engine::phase p) : set_(std::move(set)), phase_(p) {}
   std::string name() const override { return "halo_copy"; }
+  /// The set it copies the halo of.
+  const std::string& set() const { return set_; }
   engine::phase phase() const override { return phase_; }
   void declare(access& a) const override;
   void run(step_context& ctx) override;

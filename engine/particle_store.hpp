@@ -308,6 +308,10 @@ class particle_store {
   /// Packs rows `rows` (every column, the ids included, in that order) for a store with the same columns on
   /// another rank: a column directory (names, element sizes) and then each column's values.
   std::string pack_rows(std::span<const std::uint32_t> rows) const;
+  /// Packs rows `rows` as pack_rows does, but only the ids and the columns named in `only` (in the set's column
+  /// order): for refresh_rows on a rank whose copies of the other columns are still current. Throws lookup_error
+  /// for a name that is not a column of the set.
+  std::string pack_rows(std::span<const std::uint32_t> rows, std::span<const std::string> only) const;
   /// Appends the rows packed by pack_rows, keeping their ids (migration and halo copies between ranks);
   /// returns the index of the first. The next id becomes at least one past the largest id received. Throws
   /// lookup_error naming the set if the columns differ or an id is already alive here.
@@ -316,8 +320,10 @@ class particle_store {
   /// engine/halo_exchange.hpp, extend_halo); the owned rows and the halo rows before keep their rows. Returns
   /// the index of the first; throws as unpack_rows.
   std::size_t unpack_halo_rows(std::string_view bytes);
-  /// Overwrites the rows holding the packed particles' ids with their packed values (fresh halo values);
-  /// throws lookup_error if an id is not alive here or the columns differ. Not a structural change.
+  /// Overwrites the rows holding the packed particles' ids with their packed values (fresh halo values), in
+  /// the columns packed (every column, or the ids and those of pack_rows' `only`); throws lookup_error if an id
+  /// is not alive here, the ids are not packed, or a packed column is not one of this set's (or out of its
+  /// order). Not a structural change.
   void refresh_rows(std::string_view bytes);
   /// Makes the next id issued at least `id` (ids stay globally unique when several ranks create particles).
   void reserve_ids_below(particle_id_t id);

@@ -59,6 +59,31 @@ std::string particle_store::pack_rows(std::span<const std::uint32_t> rows) const
   return out;
 }
 
+std::string particle_store::pack_rows(std::span<const std::uint32_t> rows, std::span<const std::string> only) const {
+  for (const auto& name : only)
+    if (std::none_of(columns_.begin(), columns_.end(), [&](const auto& c) { return c->name() == name; }))
+      throw lookup_error("set '" + name_ + "': pack_rows of column '" + name + "', which it does not have");
+  for (auto r : rows)
+    if (r >= size_) throw lookup_error("set '" + name_ + "': pack_rows of row " + std::to_string(r) + " out of " + std::to_string(size_));
+  std::vector<const column_base*> packed;
+  for (const auto& c : columns_)
+    if (c->name() == particle_id::label || std::find(only.begin(), only.end(), c->name()) != only.end())
+      packed.push_back(c.get());
+  std::size_t bytes = 2 * sizeof(std::uint64_t);
+  for (const auto* c : packed) bytes += 2 * sizeof(std::uint64_t) + c->name().size() + rows.size() * c->element_size();
+  std::string out;
+  out.reserve(bytes);
+  put<std::uint64_t>(out, rows.size());
+  put<std::uint64_t>(out, packed.size());
+  for (const auto* c : packed) {
+    put<std::uint64_t>(out, c->name().size());
+    out += c->name();
+    put<std::uint64_t>(out, c->element_size());
+  }
+  for (const auto* c : packed) c->gather_raw(rows, out);
+  return out;
+}
+
 namespace {
 /// The rows' count after checking the directory against `columns`.
 template <class Columns>
@@ -135,22 +160,46 @@ std::size_t particle_store::unpack_halo_rows(std::string_view bytes) {
 
 void particle_store::refresh_rows(std::string_view bytes) {
   packed_reader in{bytes, 0, name_};
-  const std::size_t n = read_directory(in, columns_);
+  // The directory: every column (pack_rows) or the ids and some of them, in this set's order.
+  const auto n = in.take<std::uint64_t>();
+  const auto ncols = in.take<std::uint64_t>();
+  if (ncols > columns_.size())
+    in.fail("hold " + std::to_string(ncols) + " columns, this set has " + std::to_string(columns_.size()));
+  std::vector<column_base*> packed;
+  std::size_t next = 0, need = 0;
+  for (std::uint64_t k = 0; k < ncols; ++k) {
+    const auto len = in.take<std::uint64_t>();
+    const auto name = in.take_bytes(len);
+    const auto esize = in.take<std::uint64_t>();
+    while (next < columns_.size() && columns_[next]->name() != name) ++next;
+    if (next == columns_.size() || esize != columns_[next]->element_size())
+      in.fail("have column '" + std::string(name) + "' (" + std::to_string(esize) +
+              " bytes), not one of this set's in its order");
+    packed.push_back(columns_[next++].get());
+    need += n * esize;
+  }
+  if (in.bytes.size() - in.at != need)
+    in.fail("hold " + std::to_string(in.bytes.size() - in.at) + " value bytes, " + std::to_string(n) + " rows need " +
+            std::to_string(need));
   std::vector<std::uint32_t> rows(n);
+  bool ids = false;
   {
     std::size_t at = in.at;
-    for (const auto& c : columns_) {
-      if (c->name() == particle_id::label)
+    for (const auto* c : packed) {
+      if (c->name() == particle_id::label) {
+        ids = true;
         for (std::size_t k = 0; k < n; ++k) {
           particle_id_t id;
           std::memcpy(&id, bytes.data() + at + k * sizeof id, sizeof id);
           if (!contains(id)) in.fail("refresh id " + std::to_string(id) + ", which is not alive here");
           rows[k] = row_of_id_[id];
         }
+      }
       at += n * c->element_size();
     }
   }
-  for (auto& c : columns_) c->scatter_raw(rows, in.take_bytes(n * c->element_size()));
+  if (!ids) in.fail("hold no ids");
+  for (auto* c : packed) c->scatter_raw(rows, in.take_bytes(n * c->element_size()));
 }
 
 void particle_store::reserve_ids_below(particle_id_t id) {

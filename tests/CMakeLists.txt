@@ -5,6 +5,7 @@ target_link_libraries(swsph_test_main PUBLIC doctest::doctest swsph_options)
 
 swsph_add_test(test_particle_store engine/test_particle_store.cpp)
 swsph_add_test(test_particle_store_packing engine/test_particle_store_packing.cpp)
+swsph_add_test(test_halo_refresh_columns engine/test_halo_refresh_columns.cpp)
 swsph_add_test(test_comm engine/test_comm.cpp)
 swsph_add_test(test_load_balance engine/test_load_balance.cpp)
 swsph_add_test(test_command_buffer engine/test_command_buffer.cpp)

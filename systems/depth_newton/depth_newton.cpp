@@ -37,7 +37,7 @@ void depth_newton::declare(engine::access& a) const {
   if (canonical_) a.read<engine::particle_id>("fluid");
   if (canonical_ && open_) a.read<engine::particle_id>(components::sets::open_boundary);
   // Over MPI a round that grows a support past the halo radius extends the halo (appends halo rows).
-  if (distributed_) a.write_resource(engine::distributed_resource).structural("fluid");
+  if (distributed_) a.write_resource(engine::distributed_resource).appends_halo("fluid");
   a.write<density>("fluid").write<depth>("fluid").write<smoothing_length>("fluid");
   a.write<search_smoothing_length>("fluid");
   a.write_resource(neighbours::fluid_fluid).read_resource(settings_resource);

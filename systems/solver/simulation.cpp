@@ -18,6 +18,7 @@
 #include "components/particle.hpp"
 #include "components/shallow_water.hpp"
 #include "engine/error.hpp"
+#include "engine/halo_exchange.hpp"
 #include "systems/bed_interpolation/bed_interpolation.hpp"
 #include "systems/cell_sort/cell_sort.hpp"
 #include "systems/commands/apply_commands.hpp"
@@ -303,10 +304,14 @@ engine::pipeline_recipe simulation::make_recipe(bool initialisation) {
 
 engine::pipeline simulation::make_pipeline(bool initialisation) {
   auto recipe = make_recipe(initialisation);
-  if (initialisation) return recipe.build(registry_);
-  if (edit_recipe_) edit_recipe_(recipe);
-  step_recipe_ = recipe;
-  return recipe.build(registry_);
+  if (!initialisation) {
+    if (edit_recipe_) edit_recipe_(recipe);
+    step_recipe_ = recipe;
+  }
+  auto p = recipe.build(registry_);
+  // Over MPI the halo refreshes send only the columns written since the halo's last exchange.
+  if (distributed()) engine::limit_halo_refreshes(p, "fluid");
+  return p;
 }
 
 bool stores_correction_matrix(const output_config& out) {

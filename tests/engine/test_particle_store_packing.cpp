@@ -66,6 +66,31 @@ TEST_CASE("a refresh overwrites the rows of the packed ids in place") {
   CHECK(b.epoch() == epoch);  // not a structural change
 }
 
+TEST_CASE("a refresh of some columns overwrites those and leaves the others as they were") {
+  auto a = make_store(6);
+  particle_store b("fluid");
+  b.add<components::position_x>();
+  b.add_column<float>("plugin_concentration");
+  const std::vector<std::uint32_t> rows{1, 4};
+  b.unpack_rows(a.pack_rows(rows));
+  a.get<components::position_x>()[4] = -5;
+  a.column_data<float>("plugin_concentration")[4] = 9.5f;
+  const std::vector<std::string> only{"plugin_concentration"};
+  const auto some = a.pack_rows(std::vector<std::uint32_t>{4, 1}, only);
+  CHECK(some.size() < a.pack_rows(std::vector<std::uint32_t>{4, 1}).size());
+  b.refresh_rows(some);
+  CHECK(b.column_data<float>("plugin_concentration")[1] == 9.5f);
+  CHECK(b.column_data<float>("plugin_concentration")[0] == a.column_data<float>("plugin_concentration")[1]);
+  CHECK(b.get<components::position_x>()[1] == 4 * 3 + 1);  // not sent: as unpacked
+  // A column the set lacks is refused when packing, and when refreshing a set without it.
+  CHECK_THROWS_WITH_AS(a.pack_rows(rows, std::vector<std::string>{"nonesuch"}), doctest::Contains("nonesuch"),
+                       engine::lookup_error);
+  particle_store c("fluid");
+  c.add<components::position_x>();
+  c.append(6);  // ids 0..5 alive here too
+  CHECK_THROWS_WITH_AS(c.refresh_rows(some), doctest::Contains("not one of this set's"), engine::lookup_error);
+}
+
 TEST_CASE("a block with a live id, other columns or a short length is refused and changes nothing") {
   auto a = make_store(4);
   auto b = make_store(4);  // the same ids 0..3 are alive here
