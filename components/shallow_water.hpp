@@ -105,6 +105,16 @@ struct grad_depth_y {
   using type = real;
   static constexpr std::string_view label = "grad_depth_y";
 };
+/// Corrected ∂η/∂x of the surface η = d + b (only with numerics.pressure = "surface_gradient").
+struct grad_surface_x {
+  using type = real;
+  static constexpr std::string_view label = "grad_surface_x";
+};
+/// Corrected ∂η/∂y of the surface η = d + b (only with numerics.pressure = "surface_gradient").
+struct grad_surface_y {
+  using type = real;
+  static constexpr std::string_view label = "grad_surface_y";
+};
 /// Corrected ∂u/∂x.
 struct grad_u_x {
   using type = real;

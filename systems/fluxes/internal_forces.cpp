@@ -38,6 +38,10 @@ void internal_forces::declare(engine::access& a) const {
     if (bed_) a.read<bed_gradient_x>("fluid").read<bed_gradient_y>("fluid");
   }
   if (open_) declare_buffer_reads(a);
+  if (surface_) {
+    a.read<grad_surface_x>("fluid").read<grad_surface_y>("fluid");
+    a.read<bed_gradient_x>("fluid").read<bed_gradient_y>("fluid");
+  }
   a.write_resource(engine::scratch_resource);
 }
 
@@ -60,12 +64,14 @@ struct fluid_view {
   std::span<const real> gbx, gby;  ///< bed gradient (empty: images mirror the depth)
 };
 
-template <class Kernel, class Stab, bool Muscl>
+/// With `Split`, also the pressure part of the same sums (every pair's coefficients with both velocities set
+/// to 0: the stabiliser's value at rest) into sx, sy, for the surface-gradient pressure (header).
+template <class Kernel, class Stab, bool Muscl, bool Split>
 void force_loop(engine::parallel& par, const fluid_view& f, const engine::neighbour_list& ff,
                 const engine::neighbour_list* fv, const virtual_view& vv, const buffer_view& bv,
                 const solver_settings& st,
                 std::span<const real> wave, std::span<const real> pcoef, std::span<real> ax, std::span<real> ay,
-                std::span<real> D, std::size_t owned) {
+                std::span<real> D, std::span<real> sx, std::span<real> sy, std::size_t owned) {
   const Kernel kern;
   const Stab stab;
   const int dim = st.dim;
@@ -83,7 +89,7 @@ void force_loop(engine::parallel& par, const fluid_view& f, const engine::neighb
     const real ci = wave[i];
     // Fluid neighbours, one lane-width block at a time (engine/simd.hpp): the padding lanes are i itself,
     // which r² > 10⁻¹⁸ masks out like a coincident particle.
-    vreal vax = 0, vay = 0, vD = 0;
+    vreal vax = 0, vay = 0, vD = 0, vsx = 0, vsy = 0;
     const vreal xi = f.x[i], yi = f.y[i], ui = f.u[i], vi = f.v[i], di = f.d[i];
     const auto self = static_cast<std::uint32_t>(i);
     const std::uint32_t end = ff.offset[i + 1];
@@ -134,9 +140,22 @@ void force_loop(engine::parallel& par, const fluid_view& f, const engine::neighb
       const vreal coef = mj * (c.ci * dwi + c.cj * dwj);
       stdx::where(pair, vax) -= coef * s.ex;
       stdx::where(pair, vay) -= coef * s.ey;
+      if constexpr (Split) {
+        pair_state_t<vreal> rest = s;
+        rest.ulx = rest.uly = rest.urx = rest.ury = vreal(0);
+        const auto c0 = stab(rest, k);
+        const vreal coef0 = mj * (c0.ci * dwi + c0.cj * dwj);
+        stdx::where(pair, vsx) -= coef0 * s.ex;
+        stdx::where(pair, vsy) -= coef0 * s.ey;
+      }
       stdx::where(pair, vD) += mj / rho_j * ((ui - uj) * s.ex + (vi - vj) * s.ey) * dwi;
     }
     real axi = stdx::reduce(vax), ayi = stdx::reduce(vay), Di = stdx::reduce(vD);
+    real sxi = 0, syi = 0;
+    if constexpr (Split) {
+      sxi = stdx::reduce(vsx);
+      syi = stdx::reduce(vsy);
+    }
     // A one-way source (mirror image or buffer particle): kernel h_i for both halves, no reconstruction,
     // its own state as the left state (scheme.md §11.4, §11.5).
     auto one_way = [&](real dx, real dy, real ms, real us, real vs, real ds, real rhos, real ps, real cs, real hs) {
@@ -164,6 +183,14 @@ void force_loop(engine::parallel& par, const fluid_view& f, const engine::neighb
       const real coef = ms * (c.ci + c.cj) * dw;
       axi -= coef * s.ex;
       ayi -= coef * s.ey;
+      if constexpr (Split) {
+        pair_state rest = s;
+        rest.ulx = rest.uly = rest.urx = rest.ury = 0;
+        const auto c0 = stab(rest, k);
+        const real coef0 = ms * (c0.ci + c0.cj) * dw;
+        sxi -= coef0 * s.ex;
+        syi -= coef0 * s.ey;
+      }
       Di += ms / rhos * ((f.u[i] - us) * s.ex + (f.v[i] - vs) * s.ey) * dw;
     };
     if (fv) {
@@ -190,6 +217,10 @@ void force_loop(engine::parallel& par, const fluid_view& f, const engine::neighb
     ax[i] = axi;
     ay[i] = dim == 2 ? ayi : real(0);
     D[i] = Di;
+    if constexpr (Split) {
+      sx[i] = sxi;
+      sy[i] = dim == 2 ? syi : real(0);
+    }
   });
 }
 
@@ -245,14 +276,24 @@ void internal_forces::run(engine::step_context& ctx) {
   const stabiliser_kind stabiliser = choice_ ? choice_->stabiliser : st.stabiliser;
   // Nothing reads the reconstruction without a stabiliser, so MUSCL is skipped there.
   const bool muscl = (choice_ ? choice_->muscl : st.muscl) && stabiliser != stabiliser_kind::none;
+  // With the surface-gradient pressure the loop also sums the pressure part alone (slots 2-3, owned rows).
+  engine::scratch_vector<real> sx_buf(&pool, 2), sy_buf(&pool, 3);
+  if (surface_) {
+    sx_buf.v.resize(owned);
+    sy_buf.v.resize(owned);
+  }
+  std::span<real> sx(sx_buf.v), sy(sy_buf.v);
   with_kernel(st.kernel, [&](auto kern) {
     using K = decltype(kern);
     auto go = [&](auto stab) {
       using S = decltype(stab);
-      if (muscl)
-        force_loop<K, S, true>(ctx.par(), f, ff, fv, vv, bv, st, wave, pcoef, ax, ay, D, owned);
-      else
-        force_loop<K, S, false>(ctx.par(), f, ff, fv, vv, bv, st, wave, pcoef, ax, ay, D, owned);
+      if (surface_) {
+        if (muscl) force_loop<K, S, true, true>(ctx.par(), f, ff, fv, vv, bv, st, wave, pcoef, ax, ay, D, sx, sy, owned);
+        else force_loop<K, S, false, true>(ctx.par(), f, ff, fv, vv, bv, st, wave, pcoef, ax, ay, D, sx, sy, owned);
+      } else {
+        if (muscl) force_loop<K, S, true, false>(ctx.par(), f, ff, fv, vv, bv, st, wave, pcoef, ax, ay, D, sx, sy, owned);
+        else force_loop<K, S, false, false>(ctx.par(), f, ff, fv, vv, bv, st, wave, pcoef, ax, ay, D, sx, sy, owned);
+      }
     };
     switch (stabiliser) {
       case stabiliser_kind::artificial_viscosity: go(artificial_viscosity{}); break;
@@ -261,12 +302,30 @@ void internal_forces::run(engine::step_context& ctx) {
       case stabiliser_kind::none: go(no_stabiliser{}); break;
     }
   });
+  if (surface_) {
+    // a_int −= w (a_p,sym − a_p,η): the symmetric pressure part replaced by −g(∇̃η − ∇b) with the weight
+    // w = 1/(1 + (|∇̃η|/s0)²) (header).
+    auto gsx = ctx.read<grad_surface_x>("fluid");
+    auto gsy = ctx.read<grad_surface_y>("fluid");
+    auto gbx = ctx.read<bed_gradient_x>("fluid");
+    auto gby = ctx.read<bed_gradient_y>("fluid");
+    const real g = st.gravity, inv_s0 = real(1) / st.surface_gradient_slope;
+    const bool two_d = st.dim == 2;
+    engine::parallel_for(ctx.par(), owned, [&](std::size_t i) {
+      const real qx = gsx[i] * inv_s0, qy = two_d ? gsy[i] * inv_s0 : real(0);
+      const real w = real(1) / (1 + qx * qx + qy * qy);
+      ax[i] -= w * (sx[i] + g * (gsx[i] - gbx[i]));
+      if (two_d) ay[i] -= w * (sy[i] + g * (gsy[i] - gby[i]));
+    });
+  }
 }
 
 std::string internal_forces::detail() const {
-  if (!choice_) return {};
+  const std::string pressure = surface_ ? "surface-gradient pressure" : "";
+  if (!choice_) return pressure;
   const bool muscl = choice_->muscl && choice_->stabiliser != stabiliser_kind::none;
-  return "stabiliser " + std::string(stabiliser_name(choice_->stabiliser)) + (muscl ? " + MUSCL" : "");
+  return "stabiliser " + std::string(stabiliser_name(choice_->stabiliser)) + (muscl ? " + MUSCL" : "") +
+         (surface_ ? ", " + pressure : "");
 }
 
 }  // namespace swsph::systems

@@ -11,15 +11,34 @@
 /// χ^i = [10⁻⁹ < r < κh_i]. Each pair is evaluated from both sides with the same symmetric coefficients, so
 /// momentum is conserved pairwise (to round-off) without atomics.
 ///
+/// Surface-gradient pressure (`numerics.pressure = "surface_gradient"`; issue 14, still water on a sloping shore):
+///   a_int,i = A_i − w_i (A⁰_i + g (∇̃η_i − ∇b_i)),   w_i = 1/(1 + (|∇̃η_i|/s0)²)
+/// with A_i the sums above and A⁰_i the same sums with every pair's coefficients at rest (both velocities 0: the
+/// pressure part alone; A − A⁰ is the stabiliser's dissipation, Π/2 or the velocity part of the Riemann p*),
+/// ∇̃η_i the corrected surface gradient of the gradients system (L_i Σ_j V_j (η_j − η_i) ∇_iW, exact for a linear
+/// η), ∇b_i the bed gradient that bed_sources uses, and s0 = `numerics.surface_gradient_slope` (0.01). Where the
+/// surface is flat (w = 1) the pressure is −g(∇̃η − ∇b): at rest a_int = g∇b exactly, so bed_sources gives a = 0 at
+/// every particle, at a shoreline too, where the symmetric form's one-sided kernel sums push the thin edge
+/// particles up the beach (max |u| 0.15 m/s within 10 s on tests/data/stress/sloping_shore.toml), and over any
+/// bed shape. This is the pressure-gradient ("pre-balanced") form of SWE-SPH of Xia, Liang, Pastor, Zou & Zhuang
+/// (2013), Adv. Water Resour. 59, 25-38, with the corrected gradient of Bonet & Lok (1999) so that a flat surface
+/// gives no force at an incomplete support. Where the surface is steep (a dam face, a bore, a thin front: w → 0)
+/// the symmetric form is kept: the difference form does not push a free face (its one-sided sum sees only the
+/// flat surface behind it) and does not keep particles apart, so on its own (w = 1 everywhere) the particles
+/// behind a dam face run into it (Malpasset 20 m: time step collapse within 13 s; the 1-D hump_drain at 6.3 s).
+/// The price where w > 0: the pressure force is not antisymmetric pairwise (momentum conserved only to the
+/// truncation error), and the wall images enter there only through their dissipation and the depth (a particle
+/// pressed to a wall sees its summed depth rise above its neighbours'). Not available with open boundaries.
+///
 /// Reads:  fluid/position_x, position_y, velocity_x, velocity_y, mass, density, depth, smoothing_length,
 ///         alpha, reference_mass, reference_smoothing_length, reference_depth, grad_* (with MUSCL); virtual/*
 ///         (with walls); bed_gradient_x, bed_gradient_y (with walls and bed particles: images follow the bed
 ///         along the wall);
 ///         open_boundary/* (with open boundaries); neighbours/fluid_fluid, fluid_virtual, fluid_open_boundary;
-///         solver/settings.
+///         solver/settings; with the surface-gradient pressure grad_surface_x, _y, bed_gradient_x, _y.
 /// Writes: fluid/accel_x, accel_y (a_int; bed_sources turns them into the total in place), continuity_rate;
 ///         the work-array pool engine/scratch (the per-particle c + |u| and 1/(Ω ρ²) of the step, real slots
-///         0-1, not held between steps).
+///         0-1, and A⁰ with the surface-gradient pressure, slots 2-3; not held between steps).
 /// Phase:  fluxes.   Timing group: A(t).
 /// Choices (scheme.md §11.4, §11.6, §21.4): the image term is the full symmetric pair term for every
 /// stabiliser (the Riemann build of the code uses half of it, which leaves 51 % of the first-row pressure
@@ -56,9 +75,10 @@ class internal_forces final : public engine::system {
   /// `walls`: whether a virtual set exists; `choice`: its own stabiliser (default: solver/settings');
   /// `open`: whether an open-boundary buffer set exists; `bed`: whether bed particles exist (the images then
   /// follow the bed gradient along the wall, virtual_images.hpp).
+  /// `surface`: the surface-gradient pressure (above; reads grad_surface_*, bed_gradient_*; not with `open`).
   explicit internal_forces(bool walls, std::optional<flux_choice> choice = std::nullopt, bool open = false,
-                           bool bed = false)
-      : walls_(walls), open_(open), bed_(bed), choice_(choice) {}
+                           bool bed = false, bool surface = false)
+      : walls_(walls), open_(open), bed_(bed), surface_(surface), choice_(choice) {}
   std::string name() const override { return "internal_forces"; }
   /// "stabiliser <name>[ + MUSCL]" for a system made with its own choice, else empty.
   std::string detail() const override;
@@ -69,7 +89,7 @@ class internal_forces final : public engine::system {
   void run(engine::step_context& ctx) override;
 
  private:
-  bool walls_, open_, bed_;
+  bool walls_, open_, bed_, surface_;
   std::optional<flux_choice> choice_;
 };
 

@@ -8,6 +8,7 @@
 #include "components/neighbours.hpp"
 #include "components/particle.hpp"
 #include "components/shallow_water.hpp"
+#include "engine/error.hpp"
 #include "engine/neighbour_list.hpp"
 #include "engine/simd.hpp"
 #include "engine/step_context.hpp"
@@ -35,6 +36,7 @@ void gradients::declare(engine::access& a) const {
     if (bed_) a.read<bed_gradient_x>("fluid").read<bed_gradient_y>("fluid");
   }
   if (open_) declare_buffer_reads(a);
+  if (surface_) a.read<bed_elevation>("fluid").write<grad_surface_x>("fluid").write<grad_surface_y>("fluid");
 }
 
 void gradients::run(engine::step_context& ctx) {
@@ -74,6 +76,15 @@ void gradients::run(engine::step_context& ctx) {
   }
   buffer_view bv;
   if (open_) bv = read_buffer(ctx);
+  if (surface_ && open_)
+    throw engine::simulation_error("gradients: the surface gradient is not available with open boundaries");
+  std::span<const real> bed;  // the bed at the fluid particles (surface gradient only)
+  std::span<real> gsx, gsy;
+  if (surface_) {
+    bed = ctx.read<bed_elevation>("fluid");
+    gsx = ctx.write<grad_surface_x>("fluid");
+    gsy = ctx.write<grad_surface_y>("fluid");
+  }
   const real rho_w = st.water_density;
   const int dim = st.dim;
   const real image_factor = 2 * st.h_over_dx;
@@ -83,7 +94,7 @@ void gradients::run(engine::step_context& ctx) {
     engine::parallel_for(ctx.par(), ctx.owned("fluid"), [&](std::size_t i) {  // owned rows (halo: neighbours)
       const real reach2 = kappa * kappa * h[i] * h[i];
       matrix2 M = matrix2::Zero();
-      real a = 0, sd[2] = {0, 0}, su[2] = {0, 0}, sv[2] = {0, 0};
+      real a = 0, sd[2] = {0, 0}, su[2] = {0, 0}, sv[2] = {0, 0}, sb[2] = {0, 0};
       // One neighbour's share of α, L and the three gradient sums (fluid and buffer particles alike).
       auto add = [&](real dx, real dy, real mj, real Vj, real dj, real uj, real vj) {
         const real r2 = dx * dx + dy * dy;
@@ -109,6 +120,8 @@ void gradients::run(engine::step_context& ctx) {
         using engine::vreal;
         const vreal xi = x[i], yi = y[i], di = d[i], ui = u[i], vi = v[i], ih = real(1) / h[i];
         vreal va = 0, m00 = 0, m01 = 0, m10 = 0, m11 = 0, sdx = 0, sdy = 0, sux = 0, suy = 0, svx = 0, svy = 0;
+        vreal sbx = 0, sby = 0;  // Σ V_j (b_j − b_i) ∇W (surface gradient only)
+        const vreal bi = surface_ ? bed[i] : real(0);
         const auto self = static_cast<std::uint32_t>(i);
         const std::uint32_t end = ff.offset[i + 1];
         for (std::uint32_t e = ff.offset[i]; e < end; e += static_cast<std::uint32_t>(engine::lanes)) {
@@ -134,6 +147,11 @@ void gradients::run(engine::step_context& ctx) {
           stdx::where(in, suy) += ddu * wy;
           stdx::where(in, svx) += ddv * wx;
           stdx::where(in, svy) += ddv * wy;
+          if (surface_) {
+            const vreal ddb = Vj * (engine::gather(bed, b) - bi);
+            stdx::where(in, sbx) += ddb * wx;
+            stdx::where(in, sby) += ddb * wy;
+          }
         }
         a = stdx::reduce(va);
         M(0, 0) = stdx::reduce(m00);
@@ -146,6 +164,8 @@ void gradients::run(engine::step_context& ctx) {
         su[1] = stdx::reduce(suy);
         sv[0] = stdx::reduce(svx);
         sv[1] = stdx::reduce(svy);
+        sb[0] = stdx::reduce(sbx);
+        sb[1] = stdx::reduce(sby);
       }
       if (open_)
         for (auto o : bv.list->of(i))
@@ -174,6 +194,11 @@ void gradients::run(engine::step_context& ctx) {
       apply(sd, gdx[i], gdy[i]);
       apply(su, gux[i], guy[i]);
       apply(sv, gvx[i], gvy[i]);
+      if (surface_) {
+        // ∇̃η = L Σ V_j ((d_j + b_j) − (d_i + b_i)) ∇W, summed as the depth and bed parts (fluid neighbours only).
+        const real ss[2] = {sd[0] + sb[0], sd[1] + sb[1]};
+        apply(ss, gsx[i], gsy[i]);
+      }
     });
   });
 }

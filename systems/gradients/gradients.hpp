@@ -4,13 +4,18 @@
 ///   α_i = −Σ_j m_j r W'(r, h_i) − Σ_images m^M r W'(r, h_i)      (final h, gather form)
 ///   M_i = −Σ_j V_j ∇_iW(x_ij, h_i) ⊗ x_ij,  L_i = M_i⁻¹             (fluid-only correction matrix)
 ///   ∇φ_i = L_i Σ_j V_j (φ_j − φ_i) ∇_iW(x_ij, h_i),  φ ∈ {u, v, d},  V_j = m_j/ρ_j,  r < κh_i
+///   with numerics.pressure = "surface_gradient" also φ = η = d + b (b the bed at the fluid particle), the
+///   surface gradient of the well-balanced pressure term (internal_forces.hpp): zero for a flat surface at any
+///   particle arrangement, a shoreline or a wall included, since L_i makes the sum exact for linear fields
 /// One fused pass over the fluid-fluid list (α, M and the three gradients read the same neighbours).
 ///
 /// Reads:  fluid/position_x, position_y, mass, density, depth, smoothing_length, velocity_x, velocity_y,
 ///         reference_mass, reference_smoothing_length; virtual/* (with walls; bed_gradient_x, _y with walls and
 ///         bed particles: images follow the bed along the wall); open_boundary/* (with open
-///         boundaries); neighbours/fluid_fluid, fluid_virtual, fluid_open_boundary; solver/settings.
-/// Writes: fluid/alpha, grad_depth_{x,y}, grad_u_{x,y}, grad_v_{x,y}; correction_matrix where the fluid set
+///         boundaries); neighbours/fluid_fluid, fluid_virtual, fluid_open_boundary; solver/settings; with the
+///         surface gradient fluid/bed_elevation.
+/// Writes: fluid/alpha, grad_depth_{x,y}, grad_u_{x,y}, grad_v_{x,y}; with the surface gradient
+///         grad_surface_{x,y}; correction_matrix where the fluid set
 ///         has that column (each L_i is applied as it is computed and no system reads it back, so the solver
 ///         stores it only for an output that writes it: 32 B per particle otherwise saved).
 /// Phase:  gradients.   Timing group: C(t).
@@ -28,8 +33,10 @@ namespace swsph::systems {
 class gradients final : public engine::system {
  public:
   /// `walls`: whether a virtual set exists; `open`: whether an open-boundary buffer set exists; `bed`: bed
-  /// particles exist, so the images follow the bed along the wall (reads bed_gradient_*; virtual_images.hpp).
-  explicit gradients(bool walls, bool open = false, bool bed = false) : walls_(walls), open_(open), bed_(bed) {}
+  /// particles exist, so the images follow the bed along the wall (reads bed_gradient_*; virtual_images.hpp);
+  /// `surface`: also the surface gradient ∇̃η (numerics.pressure = "surface_gradient"; not with `open`).
+  explicit gradients(bool walls, bool open = false, bool bed = false, bool surface = false)
+      : walls_(walls), open_(open), bed_(bed), surface_(surface) {}
   std::string name() const override { return "gradients"; }
   engine::phase phase() const override { return engine::phase::gradients; }
   engine::timing_group group() const override { return engine::timing_group::depth; }
@@ -37,7 +44,7 @@ class gradients final : public engine::system {
   void run(engine::step_context& ctx) override;
 
  private:
-  bool walls_, open_, bed_;
+  bool walls_, open_, bed_, surface_;
 };
 
 }  // namespace swsph::systems

@@ -15,7 +15,11 @@
 ///                viscosity_alpha (2.0), cfl (0.4), dt_max (s, 10), fixed_step (bool, false),
 ///                newton_tolerance (1e-3), newton_max_iterations (50), newton_every (1), h_over_dx (1.2),
 ///                friction_min_depth (m, 1e-3), friction (implicit | explicit, implicit: Manning friction
-///                point-implicit in the leap-frog kick, or explicit in the source term as the seed), sort_every (20), sort_displacement (0.5), sort_new_fraction
+///                point-implicit in the leap-frog kick, or explicit in the source term as the seed), pressure
+///                (symmetric | surface_gradient, symmetric: the seed's pair form, or −g(∇̃η − ∇b) from the corrected
+///                surface gradient where the surface is flatter than surface_gradient_slope (0.01), well balanced
+///                at shorelines; not with open boundaries), fit_tolerance (m, 2 mm
+///                + 1e-5 of the deepest target: where fit_depth stops), sort_every (20), sort_displacement (0.5), sort_new_fraction
 ///                (0.01: re-sort after a split/exchange that created more than this share of rows; 0 = after
 ///                every structural change), search_skin (1.1),
 ///                h_cap_factor (4 without min_depth, else none: h <= h_cap_factor·h0, a depth floor of about
@@ -367,6 +371,9 @@ struct case_config {
   double h_over_dx = 1.2;               ///< smoothing-length coefficient c_h
   double friction_min_depth = 1e-3;     ///< friction floor
   std::string friction = "implicit";    ///< Manning friction: "implicit" (leap-frog kick) | "explicit" (seed)
+  std::string pressure = "symmetric";   ///< pressure term: "symmetric" (seed) | "surface_gradient"
+  double surface_gradient_slope = 0.01;  ///< s0 of the surface-gradient pressure's weight
+  double fit_tolerance = -1;            ///< fit_depth stops below this error [m]; < 0: 2 mm + 1e-5 of the deepest
   int sort_every = 20;                  ///< cell re-sort every N steps
   double sort_displacement = 0.5;       ///< or when a particle moved this fraction of a cell
   double sort_new_fraction = 0.01;      ///< or after a structural change that created this share of rows

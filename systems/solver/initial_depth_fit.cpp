@@ -10,7 +10,8 @@
 /// mass by d_i/d_i^SPH (and its reference mass alike, its reference smoothing length by the same factor to the
 /// power 1/d_m, so that h = h0 (ρ_ref/ρ)^{1/d_m} keeps h = c_h √(m/ρ) with ρ_ref = ρ_w d_i) and runs the
 /// initialisation pass again (neighbours, bed, depth Newton, gradients). The passes stop when the largest
-/// |d_i^SPH − d_i| over the fitted particles is below 2 mm plus 1e-5 of the deepest target, or after 100 passes
+/// |d_i^SPH − d_i| over the fitted particles is below `numerics.fit_tolerance` (default 2 mm plus 1e-5 of the
+/// deepest target; still water on a sloping shore needs about 1e-6 m, issue 14), or after 100 passes
 /// (the lattice-scale modes of this fixed point converge slowly: on the steep test valley the error falls from
 /// 2.2 m to 1 cm in about 25 passes, to 2 mm in about 60); the set-up log states the result (a warning when the
 /// tolerance was not reached). The factor of one pass is kept within [1/2, 2]; a particle whose mass reaches 4 or
@@ -86,7 +87,7 @@ void simulation::fit_initial_depth(const std::vector<initial_water>& init) {
   const double mass_before = total_mass();
   double err = first;
   int pass = 0;
-  auto tolerance = [&] { return 2e-3 + 1e-5 * deepest; };
+  auto tolerance = [&] { return case_.fit_tolerance > 0 ? case_.fit_tolerance : 2e-3 + 1e-5 * deepest; };
   for (; pass < max_passes && err > tolerance(); ++pass) {
     auto ids = fluid.ids();
     auto b = fluid.get<bed_elevation>();

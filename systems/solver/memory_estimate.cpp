@@ -45,7 +45,7 @@ memory_estimate estimate_memory(const case_config& c) {
   const double kappa = static_cast<double>(st.support), skin = static_cast<double>(st.search_skin);
   const double fluid_row = row_bytes([&](engine::particle_store& s) {
     add_fluid_columns(s);
-    add_solver_fluid_columns(s, stores_correction_matrix(c.output));
+    add_solver_fluid_columns(s, stores_correction_matrix(c.output), c.pressure == "surface_gradient");
   });
   // Neighbours per particle of a lattice inside radius ρ·Δ: πρ² (2-D), 2ρ (1-D).
   auto within = [&](double rho) { return two_d ? std::numbers::pi * rho * rho : 2 * rho; };

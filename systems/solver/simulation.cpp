@@ -82,7 +82,8 @@ void register_solver_systems(engine::system_registry& r) {
          }});
   r.add({"gradients", "alpha, correction matrix, corrected gradients of u, v, d (seed eq. 13)", "builtin",
          [](const engine::parameters& p) {
-           return std::make_unique<gradients>(flag(p, "walls"), flag(p, "open"), flag(p, "bed"));
+           return std::make_unique<gradients>(flag(p, "walls"), flag(p, "open"), flag(p, "bed"),
+                                              flag(p, "surface_gradient"));
          }});
   r.add({"internal_forces", "momentum and continuity with AV / LF / two-shocks Riemann + MUSCL (eq. 7-8)",
          "builtin", [](const engine::parameters& p) {
@@ -97,7 +98,8 @@ void register_solver_systems(engine::system_registry& r) {
              }
              choice->muscl = p.flag("muscl", true);
            }
-           return std::make_unique<internal_forces>(flag(p, "walls"), choice, flag(p, "open"), flag(p, "bed"));
+           return std::make_unique<internal_forces>(flag(p, "walls"), choice, flag(p, "open"), flag(p, "bed"),
+                                                    flag(p, "surface_gradient"));
          }});
   r.add({"bed_sources", "slope, curvature and Manning friction (seed eq. 4)", "builtin",
          [](const engine::parameters& p) { return std::make_unique<bed_sources>(flag(p, "bed_data")); }});
@@ -159,6 +161,8 @@ solver_settings settings_from_case(const case_config& c) {
   s.newton_every = c.newton_every;
   s.friction_min_depth = static_cast<real>(c.friction_min_depth);
   s.implicit_friction = c.friction == "implicit";
+  s.surface_gradient = c.pressure == "surface_gradient";
+  s.surface_gradient_slope = static_cast<real>(c.surface_gradient_slope);
   s.cfl = static_cast<real>(c.cfl);
   s.dt_max = static_cast<real>(c.dt_max);
   s.fixed_step = c.fixed_step;
@@ -198,6 +202,7 @@ engine::pipeline_recipe simulation::make_recipe(bool initialisation) {
   p.set("bed", static_cast<std::int64_t>(has_bed()));
   p.set("bed_data", static_cast<std::int64_t>(has_bed_data()));
   p.set("open", static_cast<std::int64_t>(has_open_boundaries()));
+  p.set("surface_gradient", static_cast<std::int64_t>(st.surface_gradient));
   // A flat bed applied without bed particles: new fluid at an inflow with no fluid near it takes its
   // elevation and Manning coefficient from here (there is no bed interpolation to set them).
   p.set("flat_bed", static_cast<std::int64_t>(has_bed_data() && !has_bed()));
@@ -314,7 +319,7 @@ bool stores_correction_matrix(const output_config& out) {
          std::find(out.columns.begin(), out.columns.end(), components::correction_matrix::label) != out.columns.end();
 }
 
-void add_solver_fluid_columns(engine::particle_store& fluid, bool correction_matrix) {
+void add_solver_fluid_columns(engine::particle_store& fluid, bool correction_matrix, bool surface_gradient) {
   fluid.add<mass>();
   fluid.add<step_start_x>();
   fluid.add<step_start_y>();
@@ -339,6 +344,10 @@ void add_solver_fluid_columns(engine::particle_store& fluid, bool correction_mat
   fluid.add<grad_u_y>();
   fluid.add<grad_v_x>();
   fluid.add<grad_v_y>();
+  if (surface_gradient) {
+    fluid.add<grad_surface_x>();
+    fluid.add<grad_surface_y>();
+  }
 }
 
 void simulation::check_interrupt(const char* stage) const {
@@ -350,7 +359,7 @@ void simulation::create_sets(std::vector<initial_water>* init) {
   check_interrupt("fluid particles");
   generate_fluid(case_, fluid, init);
   check_interrupt("fluid particles");
-  add_solver_fluid_columns(fluid, stores_correction_matrix(case_.output));
+  add_solver_fluid_columns(fluid, stores_correction_matrix(case_.output), case_.pressure == "surface_gradient");
   {
     auto hs = fluid.get<search_smoothing_length>();
     auto h = fluid.get<smoothing_length>();

@@ -67,7 +67,7 @@ bool stores_correction_matrix(const output_config& out);
 
 /// Registers the fluid columns the solver's systems use beyond those the generator fills (mass, density,
 /// depth, gradients, accelerations, bed values, ...), and the correction matrix where `correction_matrix`.
-void add_solver_fluid_columns(engine::particle_store& fluid, bool correction_matrix);
+void add_solver_fluid_columns(engine::particle_store& fluid, bool correction_matrix, bool surface_gradient = false);
 
 /// A running simulation of one case.
 class simulation {

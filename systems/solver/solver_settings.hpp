@@ -41,6 +41,13 @@ struct solver_settings {
   /// Manning friction point-implicit in the leap-frog kick (systems/integration/leapfrog.hpp), the default; false:
   /// explicit in bed_sources, as the seed's code (§12), unstable where g n²|u|Δt/d^{4/3} > 2 (thin fast layers).
   bool implicit_friction = true;
+  /// The pressure term from the corrected surface gradient, a_p = −g(∇̃η − ∇b) (numerics.pressure =
+  /// "surface_gradient", systems/fluxes/internal_forces.hpp; well balanced at shorelines), instead of the seed's
+  /// symmetric pair form (false, the default).
+  bool surface_gradient = false;
+  /// s0 of the surface-gradient pressure's weight w = 1/(1 + (|∇̃η|/s0)²): the balanced form where the surface is
+  /// flatter than s0, the symmetric one where it is steeper (a dam face, a bore).
+  real surface_gradient_slope = real(0.01);
   real cfl = real(0.4);                         ///< Courant number (§13)
   real dt_max = 10;                             ///< maximum (or fixed) time step [s]
   bool fixed_step = false;                      ///< fixed step dt_max instead of CFL

@@ -142,7 +142,7 @@ swsph_case_test(malpasset_10m malpasset/case_10m.toml LABEL validation long TIME
 
 # Stress suite (ctest -L stress; issue 14): set-ups that once let water through walls or lost it. Each runs under
 # every backend and must show no wall crossing, no lost particle and a mass balance <= 1e-12 (and exit 0: a run
-# that loses water exits 4). All three are in the default suite (about 20 s together on 2 threads).
+# that loses water exits 4). All of them are in the default suite (about 25 s together on 2 threads).
 function(swsph_stress_test name case)
   cmake_parse_arguments(S "" "" "LABEL;ARGS;CHECKS" ${ARGN})
   foreach(backend serial openmp tbb)
@@ -161,6 +161,11 @@ swsph_stress_test(split_obstacles split_obstacles.toml CHECKS "splits_total>100"
 # Still water in a closed box (flat bed, 10 s, under a second per run): max |u| measured 5.5e-6 m/s; 1.1e-2 m/s
 # with the images and wall spacing of main 23e5277 (the corners started at 1.7 m/s²).
 swsph_stress_test(still_lake_box still_lake_box.toml CHECKS "max_speed<1e-4")
+# A lake at rest on a sloping shore, 2-D and 1-D (10 s, under a second per run), with fitted masses and the
+# surface-gradient pressure: max |u| measured 4.6e-6 m/s (2-D) and 1.6e-6 m/s (1-D); with the symmetric pressure
+# 0.15 and 0.069 m/s (the edge column climbs the beach).
+swsph_stress_test(sloping_shore sloping_shore.toml CHECKS "max_speed<1e-3" "max_surface_deviation<1e-3")
+swsph_stress_test(sloping_shore_1d sloping_shore_1d.toml CHECKS "max_speed<1e-3" "max_surface_deviation<1e-3")
 
 # With numerics.canonical_order the answer does not depend on the store's order (the pair passes sum each
 # particle's neighbours in id order, splitting issues ids in id order): DBDB with splitting, cell-sorted every step against never sorted, every

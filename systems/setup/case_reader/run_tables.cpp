@@ -101,6 +101,12 @@ void read_numerics_table(const std::string& path, const toml::table& tab, case_c
     if (*k != "implicit" && *k != "explicit") t.fail("friction", "implicit or explicit, got '" + *k + "'");
     c.friction = *k;
   }
+  if (auto k = t.text("pressure")) {
+    if (*k != "symmetric" && *k != "surface_gradient") t.fail("pressure", "symmetric or surface_gradient, got '" + *k + "'");
+    c.pressure = *k;
+  }
+  c.surface_gradient_slope = t.positive("surface_gradient_slope", 0.01);
+  if (t.has("fit_tolerance")) c.fit_tolerance = t.positive("fit_tolerance");
   c.sort_every = read_count(t, "sort_every", 20, 0);
   c.sort_displacement = read_nonneg(t, "sort_displacement", 0.5);
   c.sort_new_fraction = read_nonneg(t, "sort_new_fraction", 0.01);
