@@ -59,6 +59,9 @@ swsph_same_answer_test(mpi_run_dbdb_np2 2 dbdb/case.toml --drop-table splitting 
                        --set time.output_interval=0.05)
 swsph_same_answer_test(mpi_run_dbdb_np4 4 dbdb/case.toml --drop-table splitting --set time.end=0.05
                        --set time.output_interval=0.025)
+# The surface-gradient pressure (its surface gradient reads the bed elevation of halo neighbours).
+swsph_same_answer_test(mpi_run_dbdb_surface_gradient_np2 2 dbdb/case.toml --drop-table splitting --set time.end=0.1
+                       --set time.output_interval=0.05 --set numerics.pressure=surface_gradient)
 # Splitting and merging over MPI: the daughters' ids those one rank issues, pairs across ranks merged by the
 # survivor's owner, depth_newton's rounds of list growth taken together (DBDB splits from the first step; the
 # merge zone of merging_downstream.toml, just past the dam wall, merges daughters from about 0.05 s). On 2 ranks
