@@ -36,7 +36,10 @@ void gradients::declare(engine::access& a) const {
     if (bed_) a.read<bed_gradient_x>("fluid").read<bed_gradient_y>("fluid");
   }
   if (open_) declare_buffer_reads(a);
-  if (surface_) a.read<bed_elevation>("fluid").write<grad_surface_x>("fluid").write<grad_surface_y>("fluid");
+  if (surface_) {
+    a.read<bed_elevation>("fluid").read<bed_gradient_x>("fluid").read<bed_gradient_y>("fluid");
+    a.write<grad_surface_x>("fluid").write<grad_surface_y>("fluid");
+  }
 }
 
 void gradients::run(engine::step_context& ctx) {
@@ -79,9 +82,12 @@ void gradients::run(engine::step_context& ctx) {
   if (surface_ && open_)
     throw engine::simulation_error("gradients: the surface gradient is not available with open boundaries");
   std::span<const real> bed;  // the bed at the fluid particles (surface gradient only)
+  std::span<const real> bgx, bgy;  // the bed gradient: the surface slope of a particle without a support
   std::span<real> gsx, gsy;
   if (surface_) {
     bed = ctx.read<bed_elevation>("fluid");
+    bgx = ctx.read<bed_gradient_x>("fluid");
+    bgy = ctx.read<bed_gradient_y>("fluid");
     gsx = ctx.write<grad_surface_x>("fluid");
     gsy = ctx.write<grad_surface_y>("fluid");
   }
@@ -198,6 +204,16 @@ void gradients::run(engine::step_context& ctx) {
         // ∇̃η = L Σ V_j ((d_j + b_j) − (d_i + b_i)) ∇W, summed as the depth and bed parts (fluid neighbours only).
         const real ss[2] = {sd[0] + sb[0], sd[1] + sb[1]};
         apply(ss, gsx[i], gsy[i]);
+        // Too few neighbours to correct (L fell back to I, correction.hpp): no surface gradient can be formed, so
+        // the surface is taken parallel to the bed (no pressure from it, as the symmetric form gives a lone
+        // particle). With ∇̃η = 0 instead, a detached film particle on a slope got a_int = g∇b and coasted
+        // without gravity: Thacker at 50 m lost 5 such particles out of the domain (2 with this).
+        const bool corrected = dim == 1 ? std::abs(M(0, 0)) > real(1e-6)
+                                        : std::abs(M(0, 0) * M(1, 1) - M(0, 1) * M(1, 0)) > real(1e-6);
+        if (!corrected) {
+          gsx[i] = bgx[i];
+          gsy[i] = dim == 2 ? bgy[i] : real(0);
+        }
       }
     });
   });

@@ -6,14 +6,15 @@
 ///   ∇φ_i = L_i Σ_j V_j (φ_j − φ_i) ∇_iW(x_ij, h_i),  φ ∈ {u, v, d},  V_j = m_j/ρ_j,  r < κh_i
 ///   with numerics.pressure = "surface_gradient" also φ = η = d + b (b the bed at the fluid particle), the
 ///   surface gradient of the well-balanced pressure term (internal_forces.hpp): zero for a flat surface at any
-///   particle arrangement, a shoreline or a wall included, since L_i makes the sum exact for linear fields
+///   particle arrangement, a shoreline or a wall included, since L_i makes the sum exact for linear fields; where
+///   L_i falls back to I (too few neighbours) ∇̃η is the bed gradient (a lone particle's surface follows the bed)
 /// One fused pass over the fluid-fluid list (α, M and the three gradients read the same neighbours).
 ///
 /// Reads:  fluid/position_x, position_y, mass, density, depth, smoothing_length, velocity_x, velocity_y,
 ///         reference_mass, reference_smoothing_length; virtual/* (with walls; bed_gradient_x, _y with walls and
 ///         bed particles: images follow the bed along the wall); open_boundary/* (with open
 ///         boundaries); neighbours/fluid_fluid, fluid_virtual, fluid_open_boundary; solver/settings; with the
-///         surface gradient fluid/bed_elevation.
+///         surface gradient fluid/bed_elevation, bed_gradient_x, bed_gradient_y.
 /// Writes: fluid/alpha, grad_depth_{x,y}, grad_u_{x,y}, grad_v_{x,y}; with the surface gradient
 ///         grad_surface_{x,y}; correction_matrix where the fluid set
 ///         has that column (each L_i is applied as it is computed and no system reads it back, so the solver

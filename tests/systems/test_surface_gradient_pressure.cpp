@@ -247,3 +247,34 @@ TEST_CASE("internal_forces names the surface-gradient pressure in its detail") {
   CHECK(systems::internal_forces(false, systems::flux_choice{stabiliser_kind::riemann, true}, false, false, true)
             .detail() == "stabiliser riemann + MUSCL, surface-gradient pressure");
 }
+
+TEST_CASE("surface-gradient pressure: a lone particle feels no pressure, so it slides down the bed") {
+  // Two particles 1 m apart (h = 0.06 m: no neighbours): the correction matrix has no support, the surface is taken
+  // parallel to the bed (∇̃η = ∇b), and a_int = 0 exactly, as the symmetric form gives (not g∇b, which would cancel
+  // gravity in bed_sources and let a detached film particle coast up a slope).
+  cloud c;
+  c.x = {real(0.2), real(1.2)};
+  c.y = {real(0.3), real(0.3)};
+  c.h = {real(0.06), real(0.06)};
+  c.d = {real(1e-4), real(2e-4)};
+  c.m = {real(1000 * 1e-4 * 0.0025), real(1000 * 2e-4 * 0.0025)};
+  c.gbx = {real(0.05), real(-0.2)};
+  c.gby = {real(-0.1), real(0.03)};
+  for (auto [backend, threads] : test::all_runs()) {
+    CAPTURE(engine::backend_name(backend));
+    CAPTURE(threads);
+    engine::world w;
+    systems::solver_settings st;
+    st.epsilon = real(0.006);
+    auto& f = put(w, c, st, [](real x, real) { return 0.1 * x; });
+    passes(w, backend, threads, true);
+    auto ax = f.get<accel_x>(), ay = f.get<accel_y>();
+    auto gsx = f.get<grad_surface_x>(), gsy = f.get<grad_surface_y>();
+    for (std::size_t i = 0; i < 2; ++i) {
+      CHECK(gsx[i] == c.gbx[i]);
+      CHECK(gsy[i] == c.gby[i]);
+      CHECK(ax[i] == 0);
+      CHECK(ay[i] == 0);
+    }
+  }
+}
