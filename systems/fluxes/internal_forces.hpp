@@ -28,7 +28,9 @@
 /// behind a dam face run into it (Malpasset 20 m: time step collapse within 13 s; the 1-D hump_drain at 6.3 s).
 /// The price where w > 0: the pressure force is not antisymmetric pairwise (momentum conserved only to the
 /// truncation error), and the wall images enter there only through their dissipation and the depth (a particle
-/// pressed to a wall sees its summed depth rise above its neighbours'). Not available with open boundaries.
+/// pressed to a wall sees its summed depth rise above its neighbours'). Not available with open boundaries. Cost:
+/// each pair's stabiliser is evaluated twice (with and without the velocities): internal_forces about 22 % slower
+/// on DBDB 0.015 m (README, Still water on a shore).
 ///
 /// Reads:  fluid/position_x, position_y, velocity_x, velocity_y, mass, density, depth, smoothing_length,
 ///         alpha, reference_mass, reference_smoothing_length, reference_depth, grad_* (with MUSCL); virtual/*
