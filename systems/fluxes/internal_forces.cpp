@@ -4,6 +4,7 @@
 #include "systems/fluxes/internal_forces.hpp"
 
 #include <cmath>
+#include <type_traits>
 
 #include "components/neighbours.hpp"
 #include "components/particle.hpp"
@@ -142,9 +143,7 @@ void force_loop(engine::parallel& par, const fluid_view& f, const engine::neighb
       stdx::where(pair, vax) -= coef * s.ex;
       stdx::where(pair, vay) -= coef * s.ey;
       if constexpr (Split) {
-        pair_state_t<vreal> rest = s;
-        rest.ulx = rest.uly = rest.urx = rest.ury = vreal(0);
-        const auto c0 = stab(rest, k);
+        const auto c0 = stab(at_rest(s), k);
         const vreal coef0 = mj * (c0.ci * dwi + c0.cj * dwj);
         stdx::where(pair, vsx) -= coef0 * s.ex;
         stdx::where(pair, vsy) -= coef0 * s.ey;
@@ -186,9 +185,7 @@ void force_loop(engine::parallel& par, const fluid_view& f, const engine::neighb
       axi -= coef * s.ex;
       ayi -= coef * s.ey;
       if constexpr (Split) {
-        pair_state rest = s;
-        rest.ulx = rest.uly = rest.urx = rest.ury = 0;
-        const auto c0 = stab(rest, k);
+        const auto c0 = stab(at_rest(s), k);
         const real coef0 = ms * (c0.ci + c0.cj) * dw;
         sxi -= coef0 * s.ex;
         syi -= coef0 * s.ey;
@@ -288,14 +285,17 @@ void internal_forces::run(engine::step_context& ctx) {
   with_kernel(st.kernel, [&](auto kern) {
     using K = decltype(kern);
     auto go = [&](auto stab) {
-      using S = decltype(stab);
-      if (surface_) {
-        if (muscl) force_loop<K, S, true, true>(ctx.par(), f, ff, fv, vv, bv, st, wave, pcoef, ax, ay, D, sx, sy, owned);
-        else force_loop<K, S, false, true>(ctx.par(), f, ff, fv, vv, bv, st, wave, pcoef, ax, ay, D, sx, sy, owned);
-      } else {
-        if (muscl) force_loop<K, S, true, false>(ctx.par(), f, ff, fv, vv, bv, st, wave, pcoef, ax, ay, D, sx, sy, owned);
-        else force_loop<K, S, false, false>(ctx.par(), f, ff, fv, vv, bv, st, wave, pcoef, ax, ay, D, sx, sy, owned);
-      }
+      // The two run-time switches as compile-time ones (std::bool_constant arguments).
+      auto loop = [&](auto use_muscl, auto split) {
+        force_loop<K, decltype(stab), decltype(use_muscl)::value, decltype(split)::value>(
+            ctx.par(), f, ff, fv, vv, bv, st, wave, pcoef, ax, ay, D, sx, sy, owned);
+      };
+      auto with_split = [&](auto use_muscl) {
+        if (surface_) loop(use_muscl, std::true_type{});
+        else loop(use_muscl, std::false_type{});
+      };
+      if (muscl) with_split(std::true_type{});
+      else with_split(std::false_type{});
     };
     switch (stabiliser) {
       case stabiliser_kind::artificial_viscosity: go(artificial_viscosity{}); break;

@@ -125,6 +125,14 @@ struct no_stabiliser {
   }
 };
 
+/// The pair state with both velocities set to 0 (the same depths): what a stabiliser gives there is its pressure
+/// part alone (internal_forces' surface-gradient pressure subtracts it).
+template <class T>
+pair_state_t<T> at_rest(pair_state_t<T> s) {
+  s.ulx = s.uly = s.urx = s.ury = T(0);
+  return s;
+}
+
 /// Minmod limiter ψ(r) = max(0, min(1, r)).
 inline real minmod(real r) { return std::max(real(0), std::min(real(1), r)); }
 

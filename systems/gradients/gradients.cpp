@@ -8,7 +8,6 @@
 #include "components/neighbours.hpp"
 #include "components/particle.hpp"
 #include "components/shallow_water.hpp"
-#include "engine/error.hpp"
 #include "engine/neighbour_list.hpp"
 #include "engine/simd.hpp"
 #include "engine/step_context.hpp"
@@ -79,8 +78,6 @@ void gradients::run(engine::step_context& ctx) {
   }
   buffer_view bv;
   if (open_) bv = read_buffer(ctx);
-  if (surface_ && open_)
-    throw engine::simulation_error("gradients: the surface gradient is not available with open boundaries");
   std::span<const real> bed;  // the bed at the fluid particles (surface gradient only)
   std::span<const real> bgx, bgy;  // the bed gradient: the surface slope of a particle without a support
   std::span<real> gsx, gsy;

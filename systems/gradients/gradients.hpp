@@ -26,6 +26,8 @@
 /// fluid neighbours, so a particle at the inlet has a full support; the code adds them to the gradients
 /// uncorrected and leaves them out of L, which skews L there (scheme.md §10, §21.5).
 
+#include <stdexcept>
+
 #include "engine/system.hpp"
 
 namespace swsph::systems {
@@ -37,7 +39,10 @@ class gradients final : public engine::system {
   /// particles exist, so the images follow the bed along the wall (reads bed_gradient_*; virtual_images.hpp);
   /// `surface`: also the surface gradient ∇̃η (numerics.pressure = "surface_gradient"; not with `open`).
   explicit gradients(bool walls, bool open = false, bool bed = false, bool surface = false)
-      : walls_(walls), open_(open), bed_(bed), surface_(surface) {}
+      : walls_(walls), open_(open), bed_(bed), surface_(surface) {
+    if (surface && open)
+      throw std::invalid_argument("gradients: the surface gradient is not available with open boundaries");
+  }
   std::string name() const override { return "gradients"; }
   engine::phase phase() const override { return engine::phase::gradients; }
   engine::timing_group group() const override { return engine::timing_group::depth; }

@@ -182,9 +182,7 @@ TEST_CASE("surface-gradient pressure: a linear surface, balanced where flat, ble
 /// What the pair loop keeps of a stabiliser with the balanced pressure: its coefficients minus their value at rest.
 template <class Stab>
 systems::pair_coefficients dissipation(const systems::pair_state& s, const systems::flux_constants& k) {
-  systems::pair_state rest = s;
-  rest.ulx = rest.uly = rest.urx = rest.ury = 0;
-  const auto full = Stab{}(s, k), still = Stab{}(rest, k);
+  const auto full = Stab{}(s, k), still = Stab{}(systems::at_rest(s), k);
   return {full.ci - still.ci, full.cj - still.cj};
 }
 
@@ -206,8 +204,7 @@ TEST_CASE("the dissipative part of a stabiliser: zero at rest, Pi/2 for Lax-Frie
     s.rho_i = 1000 * s.dr, s.rho_j = 1000 * s.dl;
     s.p_i = real(1 / (s.rho_i * s.rho_i)), s.p_j = real(1 / (s.rho_j * s.rho_j));
     s.c_bar = real(pos(rng)), s.h_bar = real(pos(rng) * 0.01);
-    systems::pair_state rest = s;
-    rest.ulx = rest.uly = rest.urx = rest.ury = 0;
+    const systems::pair_state rest = systems::at_rest(s);
     // At rest: zero up to the rounding of the two evaluations (a fused multiply-add may round once where the
     // other rounds twice), relative to the pressure coefficient itself.
     const double zero_tol = sizeof(real) == 8 ? 1e-12 : 1e-5;
