@@ -1,6 +1,7 @@
 # Physics and bookkeeping systems, one folder per stage.
 add_library(swsph_systems STATIC
   analytic/dam_break_solutions.cpp
+  analytic/weir_drain.cpp
   bed_interpolation/bed_interpolation.cpp
   boundaries/buffer_view.cpp
   boundaries/open_boundary_exchange.cpp

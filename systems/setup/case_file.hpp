@@ -250,17 +250,19 @@ struct vector_source {
 
 /// The analytical or measured reference a case is compared with.
 struct reference_config {
-  std::string type = "none";               ///< none | ritter | stoker | lake_at_rest | thacker | gauges | gauge_peaks
+  std::string type = "none";               ///< none | ritter | stoker | lake_at_rest | thacker | gauges | gauge_peaks |
+                                           ///< uniform_flow | steady_flow | weir_drain
   std::string file;                        ///< gauges: measured series (CSV time_s, <gauge>_m ...); gauge_peaks:
                                            ///< per gauge the measured maximum surface and arrival time
   double arrival_depth = 0.005;            ///< gauges: depth that marks the wave's arrival [m]
   double dam = 0, depth_left = 0, depth_right = 0, min_depth = 0;  ///< dam breaks
-  double surface = 0;                      ///< lake at rest
+  double surface = 0;                      ///< lake at rest; weir_drain: the reservoir's surface at t = 0
+  std::string crest_gauge;                 ///< weir_drain: the gauge at the crest (its bed is the crest elevation)
   double centre_x = 0, centre_y = 0, radius = 0, height = 0, amplitude = 0;  ///< Thacker
   double depth = 0, velocity = 0;          ///< uniform_flow: normal depth and velocity
   double discharge = 0, downstream_depth = 0;  ///< steady_flow: q and the depth at the downstream end
-  double x_min = 0, x_max = 0;             ///< uniform_flow / steady_flow: compared stretch
-  double after = 0;                        ///< uniform_flow / steady_flow: compare observations from then on
+  double x_min = 0, x_max = 0;             ///< uniform_flow / steady_flow: compared stretch; weir_drain: reservoir
+  double after = 0;                        ///< uniform_flow / steady_flow / weir_drain: compare from then on
 };
 
 /// An open boundary (scheme.md §16): a segment with two layers of buffer particles outside it, driven by a

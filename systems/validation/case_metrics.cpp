@@ -95,6 +95,7 @@ void case_metrics::observe(simulation& sim, double t, bool final) {
   if (type == "thacker") thacker(sim, t, final);
   if (steady) steady_flow(sim, t, final);
   if (!case_.gauges.empty()) gauges(sim, t, final);
+  if (type == "weir_drain" && final) weir_drain_reference(sim);
   if (!case_.probes.empty() && !out_dir_.empty()) probes(sim, t);
   record_counts(sim);
   if (case_.splitting.enabled || case_.merging.enabled) {

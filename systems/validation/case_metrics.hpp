@@ -87,6 +87,7 @@ class case_metrics {
   void lake_at_rest(simulation& sim, double t, bool final);
   void thacker(simulation& sim, double t, bool final);
   void steady_flow(simulation& sim, double t, bool final);
+  void weir_drain_reference(simulation& sim);
   void gauges(simulation& sim, double t, bool final);
   void probes(simulation& sim, double t);
   void compare_gauges();

@@ -1,6 +1,6 @@
 /// \file case_metrics_references.cpp
 /// The analytical references of the metrics: the Ritter and Stoker dam breaks, the lake at rest, uniform and
-/// steady flow, and Thacker's basin.
+/// steady flow, Thacker's basin, and the quasi-steady weir drain.
 
 #include "systems/validation/case_metrics.hpp"
 
@@ -18,6 +18,7 @@
 #include "components/shallow_water.hpp"
 #include "engine/error.hpp"
 #include "systems/analytic/dam_break_solutions.hpp"
+#include "systems/analytic/weir_drain.hpp"
 #include "systems/output/output_frames.hpp"
 #include "systems/setup/initial_particles.hpp"
 #include "systems/kernels/kernels.hpp"
@@ -281,5 +282,52 @@ void case_metrics::thacker(simulation& sim, double t, bool final) {
   }
 }
 
+
+// The crest gauge's series against the quasi-steady weir law (systems/analytic/weir_drain.hpp): the reservoir's
+// bed sampled from the bed particles (2000 cells over [reference.reservoir]), the crest elevation the bed at the
+// crest gauge, g the case's. Compared at every gauge row from reference.after on; a dry crest reads 0.
+void case_metrics::weir_drain_reference(simulation& sim) {
+  const auto& r = case_.reference;
+  const auto gi = static_cast<std::size_t>(
+      std::find_if(case_.gauges.begin(), case_.gauges.end(), [&](const auto& g) { return g.name == r.crest_gauge; }) -
+      case_.gauges.begin());
+  const std::size_t col = 1 + gauge_stride() * gi;
+  constexpr int cells = 2000;
+  std::vector<double> bx, bz;
+  for (int k = 0; k < cells; ++k) {
+    bx.push_back(r.x_min + (k + 0.5) * (r.x_max - r.x_min) / cells);
+    bz.push_back(bed_at(sim, bx.back(), 0.0));
+  }
+  const double t_end = gauge_rows_.back()[0];
+  const analytic::weir_drain law(bx, bz, gauge_bed_[gi], r.surface, case_.gravity, t_end);
+  double sum_rel = 0, max_rel = 0, sum_abs = 0;
+  std::size_t n = 0;
+  std::ofstream csv;
+  if (!out_dir_.empty()) {
+    csv.open(csv_path("weir_drain.csv"));
+    if (!csv) throw engine::input_error("cannot write '" + csv_path("weir_drain.csv") + "'");
+    csv << "time,crest_depth,law_crest_depth,law_surface\n";
+  }
+  double next_row = 0;  // the CSV keeps about 1000 rows
+  for (const auto& row : gauge_rows_) {
+    const double t = row[0], want = law.crest_depth(t);
+    if (csv.is_open() && t >= next_row) {
+      csv << t << "," << row[col] << "," << want << "," << law.surface(t) << "\n";
+      next_row = t + t_end / 1000;
+    }
+    if (t < r.after || !(want > 0)) continue;
+    const double e = std::abs(row[col] - want);
+    sum_abs += e;
+    sum_rel += e / want;
+    max_rel = std::max(max_rel, e / want);
+    ++n;
+  }
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  values_["weir_crest_depth_mean_relative_error"] = n ? sum_rel / static_cast<double>(n) : nan;
+  values_["weir_crest_depth_max_relative_error"] = n ? max_rel : nan;
+  values_["weir_crest_depth_mean_absolute_error_m"] = n ? sum_abs / static_cast<double>(n) : nan;
+  values_["weir_crest_depth_final_m"] = law.crest_depth(t_end);
+  values_["weir_surface_final_m"] = law.surface(t_end);
+}
 
 }  // namespace swsph::systems

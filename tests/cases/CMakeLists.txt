@@ -40,9 +40,17 @@ swsph_case_test(dam_break_1d_dry_front dam_break_1d_dry/case.toml ARGS --set num
 # the minimum-depth cap (min_depth = 0.001) the crest depth falls to 0.042 m (1.4 % of d0) and the reservoir to
 # the crest (it ends 0.11 m below it: the shoreline particle at the crest is not at rest, see the case README).
 # One thread: 401 particles in 1-D, about 15 s (two threads on two loaded cores took 3 min).
+# The crest's series against the quasi-steady weir law (reference weir_drain, from 50 s on): mean absolute error
+# 0.038 m at 0.1 m spacing, halving with the spacing (0.016 at 0.05, 0.0073 at 0.025, the validation run below,
+# whose crest falls to 0.026 m = 0.0086 d0: below the issue's 0.01 d0; 0.018 m at 0.0125, not in ctest).
 swsph_case_test(hump_drain_min_depth hump_drain/case.toml ARGS --threads 1 --set numerics.min_depth=0.001 CHECKS
   "crest_min_wet_depth_m<0.06" "reservoir_final_surface_m<2.05" "reservoir_final_surface_m>1.8"
+  "weir_crest_depth_mean_absolute_error_m<0.045" "weir_crest_depth_final_m>0.011" "weir_crest_depth_final_m<0.013"
   "wall_crossings<0.5" "mass_relative_drift<1e-12")
+swsph_case_test(hump_drain_min_depth_dx0.025 hump_drain/case.toml LABEL validation ARGS --threads 1
+  --set numerics.min_depth=0.001 --set fluid[0].spacing=0.025 --set bed.spacing=0.025 CHECKS
+  "crest_min_wet_depth_m<0.03" "weir_crest_depth_mean_absolute_error_m<0.01" "reservoir_final_surface_m>1.95"
+  "reservoir_final_surface_m<2.05" "wall_crossings<0.5" "mass_relative_drift<1e-12")
 swsph_case_test(hump_drain hump_drain/case.toml ARGS --threads 1 CHECKS
   "crest_min_wet_depth_m>0.3" "reservoir_final_surface_m>2.1" "wall_crossings<0.5" "mass_relative_drift<1e-12")
 swsph_case_test(dam_break_1d_dry_lax_friedrichs dam_break_1d_dry/case.toml

@@ -61,6 +61,13 @@ void check_consistency(const std::string& path, const case_config& c) {
   if ((c.reference.type == "ritter" || c.reference.type == "stoker") &&
       (c.reference.dam <= c.x_min || c.reference.dam >= c.x_max))
     throw input_error(path + ": key 'reference.dam': expected a position inside the [domain]");
+  if (c.reference.type == "weir_drain") {
+    if (two_d) throw input_error(path + ": key 'reference.type': weir_drain is a 1-D reference ([case] dimension = 1)");
+    if (std::none_of(c.gauges.begin(), c.gauges.end(), [&](const auto& g) { return g.name == c.reference.crest_gauge; }))
+      throw input_error(path + ": key 'reference.crest_gauge': no [[gauge]] named '" + c.reference.crest_gauge + "'");
+    if (!(c.reference.x_min < c.reference.x_max) || !inside(c.reference.x_min, 0) || !inside(c.reference.x_max, 0))
+      throw input_error(path + ": key 'reference.reservoir': expected x0 < x1 inside the [domain]");
+  }
   // Sizes that would exhaust memory: refuse them with the key at fault instead of failing to allocate.
   constexpr double max_particles = 2e8, max_outputs = 1e6;
   for (std::size_t b = 0; b < c.fluid.size(); ++b) {

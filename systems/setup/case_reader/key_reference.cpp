@@ -214,14 +214,16 @@ constexpr std::array keys{
   key_entry{"output", "map_cell", "m, the bed raster's", "the map grid's cell"},
   key_entry{"output", "map_size", "[nx, ny], the bed raster's", "the map grid's size"},
 
-  key_entry{"reference", "type", "none | ritter | stoker | lake_at_rest | thacker | gauges | gauge_peaks | uniform_flow | steady_flow, none", "what the metrics compare with"},
+  key_entry{"reference", "type", "none | ritter | stoker | lake_at_rest | thacker | gauges | gauge_peaks | uniform_flow | steady_flow | weir_drain, none", "what the metrics compare with"},
   key_entry{"reference", "file", "CSV file", "gauges: time_s and <name>_m columns; gauge_peaks: gauge, max_surface_m, arrival_s"},
   key_entry{"reference", "arrival_depth", "m, 0.005", "gauges, gauge_peaks: the depth that marks the arrival"},
   key_entry{"reference", "dam", "m", "ritter, stoker: the dam's position x0"},
   key_entry{"reference", "depth_left", "m", "ritter, stoker: the reservoir depth"},
   key_entry{"reference", "depth_right", "m", "stoker: the downstream depth"},
   key_entry{"reference", "min_depth", "m, 0", "ritter, stoker: samples where the exact depth is below are left out"},
-  key_entry{"reference", "surface", "m", "lake_at_rest: the surface"},
+  key_entry{"reference", "surface", "m", "lake_at_rest: the surface; weir_drain: the reservoir's surface at t = 0"},
+  key_entry{"reference", "crest_gauge", "string", "weir_drain: the [[gauge]] at the crest (its bed is the crest elevation)"},
+  key_entry{"reference", "reservoir", "[x0, x1] m", "weir_drain: the reservoir upstream of the crest (its wet length from the bed)"},
   key_entry{"reference", "centre", "[x, y] m", "thacker: the basin's centre"},
   key_entry{"reference", "radius", "m", "thacker: a"},
   key_entry{"reference", "height", "m", "thacker: h0"},
@@ -231,7 +233,7 @@ constexpr std::array keys{
   key_entry{"reference", "discharge", "m²/s", "steady_flow: q (the frictionless subcritical steady state over the bed, by Bernoulli)"},
   key_entry{"reference", "downstream_depth", "m", "steady_flow: the depth at the downstream end"},
   key_entry{"reference", "x", "[min, max] m", "uniform_flow, steady_flow: the stretch compared, along y = domain centre"},
-  key_entry{"reference", "after", "s, 0", "uniform_flow, steady_flow: compare observations from then on"},
+  key_entry{"reference", "after", "s, 0", "uniform_flow, steady_flow, weir_drain: compare observations from then on"},
 };
 // clang-format on
 

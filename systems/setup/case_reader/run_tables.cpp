@@ -182,9 +182,18 @@ void read_reference_table(const std::string& path, const toml::table& tab, case_
     auto x = t.range("x");
     std::tie(r.x_min, r.x_max) = x ? *x : std::pair{c.x_min, c.x_max};
     r.after = read_nonneg(t, "after", 0.0);
+  } else if (r.type == "weir_drain") {
+    auto g = t.text("crest_gauge");
+    if (!g) t.fail("crest_gauge", "the name of the [[gauge]] at the crest (the key is missing)");
+    r.crest_gauge = *g;
+    auto x = t.range("reservoir");
+    if (!x) t.fail("reservoir", "the reservoir's stretch [x0, x1] in m, upstream of the crest (the key is missing)");
+    std::tie(r.x_min, r.x_max) = *x;
+    r.surface = t.required_number("surface", "the reservoir's still surface elevation at t = 0 in m");
+    r.after = read_nonneg(t, "after", 0.0);
   } else if (r.type != "none") {
-    t.fail("type", "none, ritter, stoker, lake_at_rest, thacker, gauges, gauge_peaks, uniform_flow or steady_flow, got '" +
-                       r.type + "'");
+    t.fail("type", "none, ritter, stoker, lake_at_rest, thacker, gauges, gauge_peaks, uniform_flow, steady_flow or "
+                   "weir_drain, got '" + r.type + "'");
   }
   t.finish();
 }
