@@ -100,26 +100,31 @@ std::vector<std::string> mpi_communicator::all_gather_bytes(std::string_view byt
 std::vector<std::string> mpi_communicator::exchange(const std::vector<std::string>& send) {
   const auto n = static_cast<std::size_t>(size_);
   if (send.size() != n) throw std::logic_error("communicator::exchange: one buffer per rank expected");
-  std::vector<int> scount(n), rcount(n), sdispl(n), rdispl(n);
-  std::string sbuf;
-  for (std::size_t r = 0; r < n; ++r) {
-    scount[r] = as_count(send[r].size(), "MPI_Alltoallv");
-    sdispl[r] = as_count(sbuf.size(), "MPI_Alltoallv");
-    sbuf += send[r];
-  }
+  std::vector<int> scount(n), rcount(n);
+  for (std::size_t r = 0; r < n; ++r) scount[r] = as_count(send[r].size(), "MPI_Isend");
   check(MPI_Alltoall(scount.data(), 1, MPI_INT, rcount.data(), 1, MPI_INT, comm_), "MPI_Alltoall");
-  std::size_t total = 0;
-  for (std::size_t r = 0; r < n; ++r) {
-    rdispl[r] = as_count(total, "MPI_Alltoallv");
-    total += static_cast<std::size_t>(rcount[r]);
-  }
-  std::string rbuf(total, '\0');
-  check(MPI_Alltoallv(sbuf.data(), scount.data(), sdispl.data(), MPI_BYTE, rbuf.data(), rcount.data(), rdispl.data(),
-                      MPI_BYTE, comm_),
-        "MPI_Alltoallv");
+  // Each buffer straight from send[r] into out[r], point to point (no packed send buffer, no copies out of a
+  // packed receive buffer: for the output's gather of every row these copies and their page faults took most
+  // of the exchange). Messages between two ranks do not overtake each other, so one tag serves every call.
+  constexpr int tag = 16;
   std::vector<std::string> out(n);
-  for (std::size_t r = 0; r < n; ++r)
-    out[r] = rbuf.substr(static_cast<std::size_t>(rdispl[r]), static_cast<std::size_t>(rcount[r]));
+  std::vector<MPI_Request> req;
+  req.reserve(2 * n);
+  const auto self = static_cast<std::size_t>(rank_);
+  for (std::size_t r = 0; r < n; ++r) {
+    if (r == self || rcount[r] == 0) continue;
+    out[r].resize(static_cast<std::size_t>(rcount[r]));
+    req.emplace_back();
+    check(MPI_Irecv(out[r].data(), rcount[r], MPI_BYTE, static_cast<int>(r), tag, comm_, &req.back()), "MPI_Irecv");
+  }
+  for (std::size_t r = 0; r < n; ++r) {
+    if (r == self || scount[r] == 0) continue;
+    req.emplace_back();
+    check(MPI_Isend(send[r].data(), scount[r], MPI_BYTE, static_cast<int>(r), tag, comm_, &req.back()), "MPI_Isend");
+  }
+  if (!req.empty())
+    check(MPI_Waitall(static_cast<int>(req.size()), req.data(), MPI_STATUSES_IGNORE), "MPI_Waitall");
+  out[self] = send[self];
   return out;
 }
 

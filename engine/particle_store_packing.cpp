@@ -47,7 +47,10 @@ struct packed_reader {
 std::string particle_store::pack_rows(std::span<const std::uint32_t> rows) const {
   for (auto r : rows)
     if (r >= size_) throw lookup_error("set '" + name_ + "': pack_rows of row " + std::to_string(r) + " out of " + std::to_string(size_));
+  std::size_t bytes = 2 * sizeof(std::uint64_t);
+  for (const auto& c : columns_) bytes += 2 * sizeof(std::uint64_t) + c->name().size() + rows.size() * c->element_size();
   std::string out;
+  out.reserve(bytes);  // (one allocation: growing it column by column copied the block several times)
   put<std::uint64_t>(out, rows.size());
   put<std::uint64_t>(out, columns_.size());
   for (const auto& c : columns_) {
@@ -55,7 +58,14 @@ std::string particle_store::pack_rows(std::span<const std::uint32_t> rows) const
     out += c->name();
     put<std::uint64_t>(out, c->element_size());
   }
-  for (const auto& c : columns_) c->gather_raw(rows, out);
+  // Consecutive rows (the output's gather of every owned row) as one copy per column.
+  bool consecutive = true;
+  for (std::size_t k = 1; k < rows.size() && consecutive; ++k) consecutive = rows[k] == rows[0] + k;
+  if (consecutive && !rows.empty())
+    for (const auto& c : columns_)
+      out += c->raw().substr(rows[0] * c->element_size(), rows.size() * c->element_size());
+  else
+    for (const auto& c : columns_) c->gather_raw(rows, out);
   return out;
 }
 

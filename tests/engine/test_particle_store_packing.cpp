@@ -50,6 +50,26 @@ TEST_CASE("packed rows arrive with their ids and every column") {
   CHECK(b.ids()[3] == 10);
 }
 
+TEST_CASE("consecutive rows pack to the bytes of the same rows packed one by one") {
+  auto a = make_store(10);
+  const std::vector<std::uint32_t> run{3, 4, 5, 6};  // one copy per column
+  std::vector<std::uint32_t> rows{3, 4, 6, 5};         // row by row
+  auto by_rows = a.pack_rows(rows);
+  particle_store b("fluid");
+  b.add<components::position_x>();
+  b.add_column<float>("plugin_concentration");
+  b.unpack_rows(a.pack_rows(run));
+  REQUIRE(b.size() == 4);
+  for (std::size_t k = 0; k < 4; ++k) {
+    CHECK(b.ids()[k] == a.ids()[run[k]]);
+    CHECK(b.get<components::position_x>()[k] == a.get<components::position_x>()[run[k]]);
+    CHECK(b.column_data<float>("plugin_concentration")[k] == a.column_data<float>("plugin_concentration")[run[k]]);
+  }
+  std::swap(rows[2], rows[3]);
+  CHECK(a.pack_rows(rows) == a.pack_rows(run));
+  CHECK(a.pack_rows(rows) != by_rows);
+}
+
 TEST_CASE("a refresh overwrites the rows of the packed ids in place") {
   auto a = make_store(6);
   particle_store b("fluid");
