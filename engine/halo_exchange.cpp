@@ -64,9 +64,9 @@ void halo_build::run(step_context& ctx) {
   reach_(ctx, reach_of_);
   run.halo_radius =
       comm.max(crossing_reach(*run.parts, comm.rank(), comm.size(), px_, py_, reach_of_, &run.reach_cells));
-  // Halo: the owned rows within R of another rank's part (every row is at its owner: halo_migrate).
-  owners_and_halo(*run.parts, comm.rank(), comm.size(), px_, py_, run.halo_radius, owner_, &run.halo_rows_to,
-                  &run.halo_cells);
+  // Halo: the owned rows within R of another rank's part (every row is at its owner, halo_migrate: no owner
+  // is asked again).
+  halo_of_owned(*run.parts, comm.rank(), comm.size(), px_, py_, run.halo_radius, run.halo_rows_to, &run.halo_cells);
   const std::size_t owned = s.size();
   if (run.keep_build_ids) run.build_ids.assign(s.ids().begin(), s.ids().end());
   run.halo = append_halo(comm, s, run.halo_rows_to);

@@ -126,7 +126,6 @@ class halo_build final : public system {
   std::vector<std::string> reach_columns_;
   reach_function reach_;
   std::vector<double> px_, py_, reach_of_;
-  std::vector<int> owner_;
 };
 
 /// Refreshes the halo rows of one set with their owners' values.

@@ -96,11 +96,22 @@ partition_cells::cell& partition_cells::at(const decomposition& d, double s, std
                                            double y0) {
   if (partitions != d.partitions() || side != s) {
     cells.clear();
+    blocks.clear();
     partitions = d.partitions();
     side = s;
   }
   auto it = cells.find(key);
   if (it != cells.end()) return it->second;
+  // The cell's block first: its box widened by s holds the cell widened by s (and the cell), so where it
+  // meets one part only, both of the cell's answers are that part.
+  const std::uint64_t bx = (key >> 32) / block_cells, by = (key & 0xffffffffu) / block_cells;
+  auto [b, fresh] = blocks.try_emplace((bx << 32) | by, -1);
+  if (fresh) {
+    const double b0 = lattice_corner(bx * block_cells, s), b1 = lattice_corner(by * block_cells, s);
+    const auto meet = d.ranks_meeting(b0 - s, b1 - s, b0 + (block_cells + 1) * s, b1 + (block_cells + 1) * s);
+    if (meet.size() == 1) b->second = meet[0];
+  }
+  if (b->second >= 0) return cells.emplace(key, cell{{b->second}, {b->second}, {}}).first->second;
   // (Points on a cell's upper edges belong to the next cell by their index, but the boxes are closed; the
   // margin covers the rounding of the index.)
   const double e = 1e-9 * s;
@@ -157,11 +168,13 @@ const partition_cells::sub& partition_cells::sub_halo(const decomposition& d, ce
   return u;
 }
 
-void owners_and_halo(const decomposition& d, int rank, int ranks, std::span<const double> x,
-                     std::span<const double> y, double radius, std::vector<int>& owner,
-                     std::vector<std::vector<std::uint32_t>>* rows_to, partition_cells* cache) {
+namespace {
+/// owners_and_halo, or with `owner` null the halo of points all owned by `rank` (no owner asked).
+void owners_and_halo_of(const decomposition& d, int rank, int ranks, std::span<const double> x,
+                        std::span<const double> y, double radius, std::vector<int>* owner,
+                        std::vector<std::vector<std::uint32_t>>* rows_to, partition_cells* cache) {
   const std::size_t n = x.size();
-  owner.assign(n, rank);
+  if (owner) owner->assign(n, rank);
   if (rows_to) rows_to->assign(static_cast<std::size_t>(ranks), {});
   if (ranks == 1 || n == 0) return;
   // Owners alone: the cells the cache holds, when it holds some of this partition (any side gives the same
@@ -180,25 +193,25 @@ void owners_and_halo(const decomposition& d, int rank, int ranks, std::span<cons
     // point is sent.
     auto& cell = cell_at(d, cache, local, c, g.key[k]);
     const double x0 = lattice_corner(g.key[k] >> 32, c), y0 = lattice_corner(g.key[k] & 0xffffffffu, c);
-    for (auto m = g.start[k]; m < g.start[k + 1]; ++m) {
+    for (auto m = g.start[k]; owner && m < g.start[k + 1]; ++m) {
       const auto i = g.order[m];
       if (cell.in.size() == 1) {
-        owner[i] = cell.in[0];
+        (*owner)[i] = cell.in[0];
         continue;
       }
       if (subs) {
         const auto& u = cache->sub_in(d, cell, c, sub_index(x[i], y[i], c, x0, y0), x0, y0);
         if (u.in.size() == 1) {
-          owner[i] = u.in[0];
+          (*owner)[i] = u.in[0];
           continue;
         }
       }
-      owner[i] = d.owner_of(x[i], y[i]);
+      (*owner)[i] = d.owner_of(x[i], y[i]);
     }
     if (rows_to && other_than(cell.near, rank))
       for (auto m = g.start[k]; m < g.start[k + 1]; ++m) {
         const auto i = g.order[m];
-        if (owner[i] != rank) continue;  // leaves: its new owner sends its halo copies
+        if (owner && (*owner)[i] != rank) continue;  // leaves: its new owner sends its halo copies
         if (subs) {
           // The point's halo box lies in the sub-cell's outer box and holds its inner one: the ranks that
           // meet both are those that meet the point's box.
@@ -216,6 +229,19 @@ void owners_and_halo(const decomposition& d, int rank, int ranks, std::span<cons
   }
   if (rows_to)
     for (auto& r : *rows_to) std::sort(r.begin(), r.end());
+}
+
+}  // namespace
+
+void owners_and_halo(const decomposition& d, int rank, int ranks, std::span<const double> x,
+                     std::span<const double> y, double radius, std::vector<int>& owner,
+                     std::vector<std::vector<std::uint32_t>>* rows_to, partition_cells* cache) {
+  owners_and_halo_of(d, rank, ranks, x, y, radius, &owner, rows_to, cache);
+}
+
+void halo_of_owned(const decomposition& d, int rank, int ranks, std::span<const double> x, std::span<const double> y,
+                   double radius, std::vector<std::vector<std::uint32_t>>& rows_to, partition_cells* cache) {
+  owners_and_halo_of(d, rank, ranks, x, y, radius, nullptr, &rows_to, cache);
 }
 
 double crossing_reach(const decomposition& d, int rank, int ranks, std::span<const double> x,

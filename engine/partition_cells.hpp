@@ -36,9 +36,15 @@ struct partition_cells {
     std::vector<int> in, near;
     std::vector<sub> subs;
   };
+  /// Cells per block side: a cell is first looked up in its block (block_cells × block_cells cells), whose box
+  /// widened by the cell side is asked once; where that meets one part only, so do the cell and the cell
+  /// widened by its side, and the cell's answers need no query of their own (most cells, away from the cuts).
+  static constexpr int block_cells = 8;
   std::uint64_t partitions = ~std::uint64_t(0);  ///< decomposition::partitions() the answers belong to
   double side = 0;                               ///< the lattice's cell side
   std::unordered_map<std::uint64_t, cell> cells; ///< by lattice key
+  /// Per block (key of its cell indices divided by block_cells): the one part its widened box meets, or −1.
+  std::unordered_map<std::uint64_t, int> blocks;
   /// The cell of key `key` (lower corner (x0, y0)), asked of `d` if not kept yet. Clears the cache when the
   /// partition or the side changed.
   cell& at(const decomposition& d, double side, std::uint64_t key, double x0, double y0);
@@ -66,6 +72,11 @@ double inner_radius(double side);
 void owners_and_halo(const decomposition& d, int rank, int ranks, std::span<const double> x,
                      std::span<const double> y, double radius, std::vector<int>& owner,
                      std::vector<std::vector<std::uint32_t>>* rows_to, partition_cells* cache = nullptr);
+
+/// The halo destinations of owners_and_halo for points that are all owned by `rank` (after a migration to the
+/// owners of their positions): the same rows_to, without asking any point's owner.
+void halo_of_owned(const decomposition& d, int rank, int ranks, std::span<const double> x, std::span<const double> y,
+                   double radius, std::vector<std::vector<std::uint32_t>>& rows_to, partition_cells* cache = nullptr);
 
 /// The largest reach[i] over the points (x[i], y[i]) whose box of half-width reach[i] meets another rank's
 /// part (0 when none does): a halo of radius R ≥ the largest of this over the ranks holds both rows of every

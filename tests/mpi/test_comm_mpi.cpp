@@ -195,51 +195,73 @@ TEST_CASE("owners, halo destinations and crossing reaches by lattice cells: each
       std::mt19937_64 rng(p.id[i] * 31 + 7);
       reach.push_back(std::uniform_real_distribution<double>(0.2, 6.0)(rng));
     }
-    const double radius = 2.5;
-    std::vector<int> each(x.size());
-    for (std::size_t i = 0; i < x.size(); ++i) each[i] = d->owner_of(x[i], y[i]);
-    // Each point's own box query, for the points that stay (a leaving point's new owner sends its copies).
-    std::vector<std::vector<std::uint32_t>> expect(static_cast<std::size_t>(c.size()));
-    for (std::size_t i = 0; i < x.size(); ++i)
-      if (each[i] == c.rank())
-        for (int r : d->ranks_meeting(x[i] - radius, y[i] - radius, x[i] + radius, y[i] + radius))
-          if (r != c.rank()) expect[static_cast<std::size_t>(r)].push_back(static_cast<std::uint32_t>(i));
-    double widest = 0;
-    for (std::size_t i = 0; i < x.size(); ++i) {
-      const double r = reach[i];
-      const auto meet = d->ranks_meeting(x[i] - r, y[i] - r, x[i] + r, y[i] + r);
-      if (std::any_of(meet.begin(), meet.end(), [&](int k) { return k != c.rank(); })) widest = std::max(widest, r);
-    }
-    CHECK(widest > 0);
-    partition_cells cache, reach_cache;
-    for (int pass = 0; pass < 3; ++pass) {  // without the cache, then filling it, then from it
-      CAPTURE(pass);
+    for (const double radius : {2.5, 0.5}) {  // (0.5: blocks of cells far from every cut)
+      CAPTURE(radius);
+      std::vector<int> each(x.size());
+      for (std::size_t i = 0; i < x.size(); ++i) each[i] = d->owner_of(x[i], y[i]);
+      // Each point's own box query, for the points that stay (a leaving point's new owner sends its copies).
+      std::vector<std::vector<std::uint32_t>> expect(static_cast<std::size_t>(c.size()));
+      for (std::size_t i = 0; i < x.size(); ++i)
+        if (each[i] == c.rank())
+          for (int r : d->ranks_meeting(x[i] - radius, y[i] - radius, x[i] + radius, y[i] + radius))
+            if (r != c.rank()) expect[static_cast<std::size_t>(r)].push_back(static_cast<std::uint32_t>(i));
+      double widest = 0;
+      for (std::size_t i = 0; i < x.size(); ++i) {
+        const double r = reach[i];
+        const auto meet = d->ranks_meeting(x[i] - r, y[i] - r, x[i] + r, y[i] + r);
+        if (std::any_of(meet.begin(), meet.end(), [&](int k) { return k != c.rank(); })) widest = std::max(widest, r);
+      }
+      CHECK(widest > 0);
+      // The points this rank owns alone, as after a migration, and their halo rows among them.
+      std::vector<double> ox, oy;
+      std::vector<std::uint32_t> at_owned(x.size());
+      for (std::size_t i = 0; i < x.size(); ++i)
+        if (each[i] == c.rank()) {
+          at_owned[i] = static_cast<std::uint32_t>(ox.size());
+          ox.push_back(x[i]);
+          oy.push_back(y[i]);
+        }
+      auto expect_owned = expect;
+      for (auto& rows : expect_owned)
+        for (auto& i : rows) i = at_owned[i];
+      REQUIRE(ox.size() < x.size());
+      partition_cells cache, reach_cache, owned_cache;
+      for (int pass = 0; pass < 3; ++pass) {  // without the cache, then filling it, then from it
+        CAPTURE(pass);
+        std::vector<int> owner;
+        std::vector<std::vector<std::uint32_t>> rows_to;
+        owners_and_halo(*d, c.rank(), c.size(), x, y, radius, owner, &rows_to, pass ? &cache : nullptr);
+        CHECK(owner == each);
+        CHECK(rows_to == expect);
+        CHECK(crossing_reach(*d, c.rank(), c.size(), x, y, reach, pass ? &reach_cache : nullptr) == widest);
+        halo_of_owned(*d, c.rank(), c.size(), ox, oy, radius, rows_to, pass ? &owned_cache : nullptr);
+        CHECK(rows_to == expect_owned);
+      }
+      CHECK(!cache.cells.empty());
+      // Cells answered by their block (one part only) where the small radius leaves blocks far from the cuts,
+      // and blocks meeting several parts (the cut).
+      if (radius < 1)
+        CHECK(std::any_of(cache.blocks.begin(), cache.blocks.end(), [](const auto& b) { return b.second >= 0; }));
+      CHECK(std::any_of(cache.blocks.begin(), cache.blocks.end(), [](const auto& b) { return b.second < 0; }));
+      // The cells near the cut answered per sub-cell, some of them for the owners (the cut cells), some for the
+      // halo; the owners and halo above are those of the points' own queries all the same.
+      CHECK(std::any_of(cache.cells.begin(), cache.cells.end(), [](const auto& kc) {
+        return std::any_of(kc.second.subs.begin(), kc.second.subs.end(), [](const auto& u) { return u.has_in; });
+      }));
+      CHECK(std::any_of(cache.cells.begin(), cache.cells.end(), [](const auto& kc) {
+        return std::any_of(kc.second.subs.begin(), kc.second.subs.end(),
+                           [](const auto& u) { return u.has_halo && u.inner == u.outer && u.outer.size() > 1; });
+      }));
+      CHECK(cache.side == lattice_side(radius));
+      CHECK(cache.side >= radius);
+      CHECK(cache.side < 1.2 * radius);
+      // A new partition forgets the cells.
+      d->partition(p.x, p.y, p.w, p.id);
       std::vector<int> owner;
-      std::vector<std::vector<std::uint32_t>> rows_to;
-      owners_and_halo(*d, c.rank(), c.size(), x, y, radius, owner, &rows_to, pass ? &cache : nullptr);
+      owners_and_halo(*d, c.rank(), c.size(), x, y, radius, owner, nullptr, &cache);
+      CHECK(cache.partitions == d->partitions());
       CHECK(owner == each);
-      CHECK(rows_to == expect);
-      CHECK(crossing_reach(*d, c.rank(), c.size(), x, y, reach, pass ? &reach_cache : nullptr) == widest);
     }
-    CHECK(!cache.cells.empty());
-    // The cells near the cut answered per sub-cell, some of them for the owners (the cut cells), some for the
-    // halo; the owners and halo above are those of the points' own queries all the same.
-    CHECK(std::any_of(cache.cells.begin(), cache.cells.end(), [](const auto& kc) {
-      return std::any_of(kc.second.subs.begin(), kc.second.subs.end(), [](const auto& u) { return u.has_in; });
-    }));
-    CHECK(std::any_of(cache.cells.begin(), cache.cells.end(), [](const auto& kc) {
-      return std::any_of(kc.second.subs.begin(), kc.second.subs.end(),
-                         [](const auto& u) { return u.has_halo && u.inner == u.outer && u.outer.size() > 1; });
-    }));
-    CHECK(cache.side == lattice_side(radius));
-    CHECK(cache.side >= radius);
-    CHECK(cache.side < 1.2 * radius);
-    // A new partition forgets the cells.
-    d->partition(p.x, p.y, p.w, p.id);
-    std::vector<int> owner;
-    owners_and_halo(*d, c.rank(), c.size(), x, y, radius, owner, nullptr, &cache);
-    CHECK(cache.partitions == d->partitions());
-    CHECK(owner == each);
   }
 }
 
