@@ -155,10 +155,14 @@ void field_output::write_piece(const case_config& c, const std::string& out_dir,
     throw engine::input_error("cannot create output directory '" + folder.string() + "': " + ec.message());
   // This rank's owned particles (no halo rows) in id order.
   auto& f = sim.world().set("fluid");
-  std::vector<std::uint32_t> rows(f.owned());
-  for (std::size_t i = 0; i < rows.size(); ++i) rows[i] = static_cast<std::uint32_t>(i);
+  // (Each row placed at its id, then read in id order: ids are unique and below the store's next id.)
+  constexpr std::uint32_t none = ~std::uint32_t(0);
+  std::vector<std::uint32_t> at_id(f.next_id(), none), rows;
   const auto ids = f.ids();
-  std::sort(rows.begin(), rows.end(), [&](std::uint32_t a, std::uint32_t b) { return ids[a] < ids[b]; });
+  for (std::size_t i = 0; i < f.owned(); ++i) at_id[ids[i]] = static_cast<std::uint32_t>(i);
+  rows.reserve(f.owned());
+  for (const auto row : at_id)
+    if (row != none) rows.push_back(row);
   auto piece = f.empty_copy();
   piece.unpack_rows(f.pack_rows(rows));
   std::vector<real> surface, area;

@@ -254,10 +254,16 @@ void simulation::gather_begin() {
   whole->unpack_rows(mine);
   for (int r = 1; r < ranks; ++r) whole->unpack_rows(got[static_cast<std::size_t>(r)]);
   const auto ids = whole->ids();
-  std::vector<std::uint32_t> order(whole->size());
-  for (std::size_t i = 0; i < order.size(); ++i) order[i] = static_cast<std::uint32_t>(i);
-  std::sort(order.begin(), order.end(), [&](std::uint32_t a, std::uint32_t b) { return ids[a] < ids[b]; });
-  whole->reorder(order);
+  // The rows in id order: each row placed at its id (ids are unique and below the store's next id), then the
+  // places read in order (a comparison sort of 50k rows took 5-10 ms here).
+  constexpr std::uint32_t none = ~std::uint32_t(0);
+  std::vector<std::uint32_t> at_id(whole->next_id(), none), order;
+  for (std::size_t i = 0; i < ids.size(); ++i) at_id[ids[i]] = static_cast<std::uint32_t>(i);
+  order.reserve(ids.size());
+  for (const auto row : at_id)
+    if (row != none) order.push_back(row);
+  std::vector<real> buffer;
+  whole->reorder(order, buffer, scheduler().par());  // (streaming copies, not the cycles of the in-place permute)
   own_fluid_ = std::make_unique<engine::particle_store>(std::move(f));
   f = std::move(*whole);
 }
