@@ -260,10 +260,28 @@ int run_case(run_options ro, engine::communicator& comm) {
   std::size_t count = count0;  // fluid particles over every rank after the last step
   std::size_t rebalances_logged = 0;
   sim.set_step_callback([&] {
-    if (dist && g_stop == 0)
-      g_stop = static_cast<std::sig_atomic_t>(comm.max(static_cast<std::uint64_t>(g_interrupt)));
     const auto& c = sim.world().clock();
-    count = global_count();
+    // What every rank must agree on after a step, over MPI in one gather (it was three collectives, each a
+    // point where a rank waits for the slowest): the largest signal seen (stops every rank after the same
+    // step), the fluid count over the ranks, and whether rank 0 samples this step (gauges, maps).
+    bool due = true;
+    if (dist) {
+      const auto signal = static_cast<std::uint64_t>(g_interrupt) & 0x7f;  // (signal numbers are below 128)
+      const bool sample = root && (metrics->step_due(c.time) || fields->step_due(c.time));
+      const auto all = comm.all_gather((static_cast<std::uint64_t>(sim.fluid_count()) << 8) | (signal << 1) |
+                                       static_cast<std::uint64_t>(sample));
+      std::uint64_t n = 0, top = 0;
+      due = false;
+      for (const auto v : all) {
+        n += v >> 8;
+        top = std::max(top, (v >> 1) & 0x7f);
+        due = due || (v & 1) != 0;
+      }
+      if (g_stop == 0) g_stop = static_cast<std::sig_atomic_t>(top);
+      count = static_cast<std::size_t>(n);
+    } else {
+      count = sim.fluid_count();
+    }
     if (const auto* d = sim.distributed_state(); d && root && !ro.quiet)
       for (; rebalances_logged < d->balance.records.size(); ++rebalances_logged) {
         const auto& e = d->balance.records[rebalances_logged];
@@ -271,7 +289,6 @@ int run_case(run_options ro, engine::communicator& comm) {
                      e.after, e.rows);
       }
     // Gauges and maps sample some steps only; over MPI the particles are gathered for those.
-    const bool due = !dist || comm.any(root && (metrics->step_due(c.time) || fields->step_due(c.time)));
     if (root) progress->after_step(c.time, c.dt, c.step, count);
     if (due)
       gathered([&] {
