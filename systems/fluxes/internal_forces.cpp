@@ -3,6 +3,7 @@
 
 #include "systems/fluxes/internal_forces.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <type_traits>
 
@@ -306,16 +307,24 @@ void internal_forces::run(engine::step_context& ctx) {
   });
   if (surface_) {
     // a_int −= w (a_p,sym − a_p,η): the symmetric pressure part replaced by −g(∇̃η − ∇b) with the weight
-    // w = 1/(1 + (|∇̃η|/s0)²) (header).
+    // w = 1/(1 + (S/s0)²), S the steepest |∇̃η| over the particle and its support (header).
     auto gsx = ctx.read<grad_surface_x>("fluid");
     auto gsy = ctx.read<grad_surface_y>("fluid");
     auto gbx = ctx.read<bed_gradient_x>("fluid");
     auto gby = ctx.read<bed_gradient_y>("fluid");
     const real g = st.gravity, inv_s0 = real(1) / st.surface_gradient_slope;
+    const real kappa2 = st.support * st.support;
     const bool two_d = st.dim == 2;
     engine::parallel_for(ctx.par(), owned, [&](std::size_t i) {
-      const real qx = gsx[i] * inv_s0, qy = two_d ? gsy[i] * inv_s0 : real(0);
-      const real w = real(1) / (1 + qx * qx + qy * qy);
+      auto slope2 = [&](std::size_t j) { return gsx[j] * gsx[j] + (two_d ? gsy[j] * gsy[j] : real(0)); };
+      // The list's pairs within the true radius κ max(h_i, h_j) only (not its skin): the same set on any
+      // rank count, and the maximum does not depend on the order.
+      real s2 = slope2(i);
+      for (const auto j : ff.of(i)) {
+        const real dx = f.x[i] - f.x[j], dy = f.y[i] - f.y[j], hm = std::max(f.h[i], f.h[j]);
+        if (dx * dx + dy * dy < kappa2 * hm * hm) s2 = std::max(s2, slope2(j));
+      }
+      const real w = real(1) / (1 + s2 * inv_s0 * inv_s0);
       ax[i] -= w * (sx[i] + g * (gsx[i] - gbx[i]));
       if (two_d) ay[i] -= w * (sy[i] + g * (gsy[i] - gby[i]));
     });

@@ -12,7 +12,8 @@
 /// momentum is conserved pairwise (to round-off) without atomics.
 ///
 /// Surface-gradient pressure (`numerics.pressure = "surface_gradient"`; issue 14, still water on a sloping shore):
-///   a_int,i = A_i − w_i (A⁰_i + g (∇̃η_i − ∇b_i)),   w_i = 1/(1 + (|∇̃η_i|/s0)²)
+///   a_int,i = A_i − w_i (A⁰_i + g (∇̃η_i − ∇b_i)),   w_i = 1/(1 + (S_i/s0)²),
+///   S_i = max(|∇̃η_i|, max_j |∇̃η_j|) over the j with r_ij < κ max(h_i, h_j)
 /// with A_i the sums above and A⁰_i the same sums with every pair's coefficients at rest (both velocities 0: the
 /// pressure part alone; A − A⁰ is the stabiliser's dissipation, Π/2 or the velocity part of the Riemann p*),
 /// ∇̃η_i the corrected surface gradient of the gradients system (L_i Σ_j V_j (η_j − η_i) ∇_iW, exact for a linear
@@ -26,6 +27,9 @@
 /// the symmetric form is kept: the difference form does not push a free face (its one-sided sum sees only the
 /// flat surface behind it) and does not keep particles apart, so on its own (w = 1 everywhere) the particles
 /// behind a dam face run into it (Malpasset 20 m: time step collapse within 13 s; the 1-D hump_drain at 6.3 s).
+/// The weight takes the steepest surface in the support, not the particle's own: at the foot of a shock or a
+/// front the surface is still flat, and a blend that is on there moved Stoker's shock (speed MAE 0.072 with the
+/// particle's own slope, 0.024 with S_i; the symmetric form 0.026).
 /// The price where w > 0: the pressure force is not antisymmetric pairwise (momentum conserved only to the
 /// truncation error), and the wall images enter there only through their dissipation and the depth (a particle
 /// pressed to a wall sees its summed depth rise above its neighbours'). Not available with open boundaries. Cost:

@@ -275,3 +275,49 @@ TEST_CASE("surface-gradient pressure: a lone particle feels no pressure, so it s
     }
   }
 }
+
+TEST_CASE("surface-gradient pressure: the weight follows the steepest surface in the support") {
+  // η = 0.4 for x < 0.5, 0.4 + 0.3 (x − 0.5) beyond (a kink), at rest. Each particle's weight is
+  // w_i = 1/(1 + (S_i/s0)²), S_i the largest |∇̃η_j| over i and the j within κ max(h_i, h_j), computed here by brute
+  // force from the gradients' columns, and a_int = w_i a^(w=1) + (1 − w_i) a^sym (the blend is linear in w) to 1e-12
+  // of the symmetric magnitude [float: 1e-4]. Some particles are flat themselves (w = 1 by their own slope) but see
+  // the kink in their support (w < 0.5).
+  cloud c = jittered_cloud(5);
+  const double tol = sizeof(real) == 8 ? 1e-9 : 1e-2, rel = sizeof(real) == 8 ? 1e-12 : 1e-4;
+  auto surface = [](real x, real) { return 0.4 + (x > 0.5 ? 0.3 * (x - 0.5) : 0.0); };
+  for (auto [backend, threads] : test::all_runs()) {
+    CAPTURE(engine::backend_name(backend));
+    CAPTURE(threads);
+    std::vector<real> gx, gy;
+    auto accel = [&](bool balanced, real s0) {
+      engine::world w;
+      systems::solver_settings st;
+      st.epsilon = real(0.1 * 0.066);
+      st.surface_gradient_slope = s0;
+      auto& f = put(w, c, st, surface);
+      passes(w, backend, threads, balanced);
+      auto ax = f.get<accel_x>(), ay = f.get<accel_y>();
+      auto gsx = f.get<grad_surface_x>(), gsy = f.get<grad_surface_y>();
+      gx.assign(gsx.begin(), gsx.end());
+      gy.assign(gsy.begin(), gsy.end());
+      return std::vector<std::vector<real>>{{ax.begin(), ax.end()}, {ay.begin(), ay.end()}};
+    };
+    const real s0 = real(0.01);
+    const auto flat = accel(true, real(1e6)), sym = accel(false, s0), blend = accel(true, s0);
+    int flat_but_blended = 0;
+    for (std::size_t i = 0; i < c.x.size(); ++i) {
+      double s2 = double(gx[i]) * gx[i] + double(gy[i]) * gy[i];
+      const double own = s2;
+      for (std::size_t j = 0; j < c.x.size(); ++j) {
+        const double r = std::hypot(double(c.x[i]) - c.x[j], double(c.y[i]) - c.y[j]);
+        if (r < 2 * std::max(c.h[i], c.h[j])) s2 = std::max(s2, double(gx[j]) * gx[j] + double(gy[j]) * gy[j]);
+      }
+      const double w = 1 / (1 + s2 / (double(s0) * s0));
+      if (own < 1e-8 && w < 0.5) ++flat_but_blended;
+      const double scale = std::hypot(double(sym[0][i]), double(sym[1][i])) + 1;
+      CHECK(std::abs(blend[0][i] - (w * flat[0][i] + (1 - w) * sym[0][i])) <= rel * scale + tol);
+      CHECK(std::abs(blend[1][i] - (w * flat[1][i] + (1 - w) * sym[1][i])) <= rel * scale + tol);
+    }
+    CHECK(flat_but_blended > 5);
+  }
+}
