@@ -64,6 +64,12 @@ swsph_case_test(dam_break_1d_wet dam_break_1d_wet/case.toml CHECKS
   "depth_mean_absolute_error<0.06" "speed_mean_absolute_error<0.06"
   "depth_mean_absolute_error_t30<0.06" "speed_mean_absolute_error_t30<0.06"
   "shock_position_error_dx<1" "shock_position_error_dx>-1" "mass_relative_drift<1e-12")
+# The same with the surface-gradient pressure: its weight from the steepest surface in the support keeps the
+# balanced form off at the shock's foot (speed MAE 0.024, depth 0.028, shock +0.38 spacings; with each particle's own
+# slope it was 0.072, 0.051 and +2.1: the blend, not conservative pairwise, moved the shock).
+swsph_case_test(dam_break_1d_wet_surface_gradient dam_break_1d_wet/case.toml ARGS --set numerics.pressure=surface_gradient
+  CHECKS "depth_mean_absolute_error<0.035" "speed_mean_absolute_error<0.03" "shock_position_error_dx<1"
+  "shock_position_error_dx>-1" "mass_relative_drift<1e-12")
 # Lake at rest over a hump: well-balanced to 1e-3 m and 1e-3 m/s, not growing.
 swsph_case_test(lake_at_rest_hump lake_at_rest_hump/case.toml CHECKS
   "max_surface_deviation<1e-3" "max_speed<1e-3" "surface_deviation_growth<1.5" "mass_relative_drift<1e-12")
