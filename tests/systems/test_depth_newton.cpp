@@ -129,7 +129,7 @@ void check_lattice(int dim) {
     double dev = 0, resid = 0;
     for (std::size_t i = 0; i < l.x.size(); ++i) {
       if (!l.interior[i]) continue;
-      dev = std::max(dev, std::abs(d[i] - depth0) / depth0);
+      dev = std::max<double>(dev, std::abs(d[i] - depth0) / depth0);
       const auto sm = summation(w, i, rho[i], dim);
       resid = std::max(resid, std::abs(rho[i] - sm.S) / rho[i]);
       CHECK(h[i] == doctest::Approx(sm.h).epsilon(sizeof(real) == 8 ? 1e-12 : 1e-5));  // h follows the law
