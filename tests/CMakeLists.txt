@@ -62,6 +62,7 @@ swsph_add_test(test_nodata_closure systems/setup/raster/test_nodata_closure.cpp 
 swsph_add_test(test_terrain systems/setup/case_reader/test_terrain.cpp LIBS GDAL::GDAL)
 swsph_add_test(test_vector_file systems/setup/vector/test_vector_file.cpp LIBS GDAL::GDAL)
 swsph_add_test(test_vector_keys systems/setup/case_reader/test_vector_keys.cpp LIBS GDAL::GDAL)
+swsph_add_test(test_table_reader systems/setup/case_reader/test_table_reader.cpp)
 swsph_add_test(test_key_reference systems/setup/case_reader/test_key_reference.cpp)
 target_compile_definitions(test_key_reference PRIVATE SWSPH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 swsph_add_test(test_flood_maps systems/output/test_flood_maps.cpp LIBS GDAL::GDAL)

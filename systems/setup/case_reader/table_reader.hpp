@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <optional>
 #include <set>
 #include <stdexcept>
@@ -17,6 +18,7 @@
 #include <toml++/toml.h>
 
 #include "engine/error.hpp"
+#include "engine/real.hpp"
 #include "systems/setup/case_reader/key_reference.hpp"
 
 namespace swsph::systems::case_reader {
@@ -51,6 +53,7 @@ class table_reader {
     for (const auto& e : *arr) {
       auto d = e.value<double>();
       if (!d || !std::isfinite(*d)) fail(k, what);
+      if (!fits_real(*d)) fail(k, what + ", got " + fmt(*d) + beyond_real);
       out.push_back(*d);
     }
     return out;
@@ -65,6 +68,7 @@ class table_reader {
     else if (auto i = node->value_exact<std::int64_t>()) v = static_cast<double>(*i);
     else fail(k, expected + ", got " + type_name(*node));
     if (!std::isfinite(v)) fail(k, expected + ", got a non-finite value");
+    if (!fits_real(v)) fail(k, expected + ", got " + fmt(v) + beyond_real);
     return v;
   }
   double required_number(const std::string& k, const std::string& expected) {
@@ -127,6 +131,7 @@ class table_reader {
       else if (auto n = e.value_exact<std::int64_t>()) v[i] = static_cast<double>(*n);
       else fail(k, what);
       if (!std::isfinite(v[i])) fail(k, what);
+      if (!fits_real(v[i])) fail(k, what + ", got " + fmt(v[i]) + beyond_real);
     }
     if (allow_equal ? v[0] > v[1] : v[0] >= v[1]) fail(k, what + ", got [" + fmt(v[0]) + ", " + fmt(v[1]) + "]");
     return std::pair{v[0], v[1]};
@@ -137,6 +142,12 @@ class table_reader {
       if (!used_.count(std::string(k.str())))
         throw input_error(file_ + ": unknown key '" + key(std::string(k.str())) + "'");
   }
+
+  /// Whether a finite number stays finite as the build's `real` (a float build holds |v| <= 3.4e38; in a
+  /// double build every finite number does). Compared, not converted: a double beyond float's range cast to
+  /// float is undefined behaviour, and in practice inf, which the setup then met as an internal error.
+  static bool fits_real(double v) { return std::abs(v) <= static_cast<double>(std::numeric_limits<real>::max()); }
+  static constexpr const char* beyond_real = " (beyond the range of this build's real type)";
 
   static std::string fmt(double v) {
     std::ostringstream os;
