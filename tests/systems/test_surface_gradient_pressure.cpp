@@ -89,6 +89,22 @@ void passes(engine::world& w, engine::backend_kind backend, int threads, bool su
   test::run_pipeline(w, q, backend, threads);
 }
 
+/// The cloud at rest under `surface` with the default stabiliser and the slope s0, balanced or symmetric:
+/// {a_x, a_y, ∇̃η_x, ∇̃η_y} per particle.
+template <class Surface>
+std::vector<std::vector<real>> accelerations(const cloud& c, Surface surface, engine::backend_kind backend, int threads,
+                                             bool balanced, real s0) {
+  engine::world w;
+  systems::solver_settings st;
+  st.epsilon = real(0.1 * 0.066);
+  st.surface_gradient_slope = s0;
+  engine::particle_store& f = put(w, c, st, surface);
+  passes(w, backend, threads, balanced);
+  auto ax = f.get<accel_x>(), ay = f.get<accel_y>();
+  auto gsx = f.get<grad_surface_x>(), gsy = f.get<grad_surface_y>();
+  return {{ax.begin(), ax.end()}, {ay.begin(), ay.end()}, {gsx.begin(), gsx.end()}, {gsy.begin(), gsy.end()}};
+}
+
 constexpr stabiliser_kind stabilisers[] = {stabiliser_kind::artificial_viscosity, stabiliser_kind::lax_friedrichs,
                                            stabiliser_kind::riemann};
 
@@ -153,18 +169,7 @@ TEST_CASE("surface-gradient pressure: a linear surface, balanced where flat, ble
   for (auto [backend, threads] : test::all_runs()) {
     CAPTURE(engine::backend_name(backend));
     CAPTURE(threads);
-    auto accel = [&](bool balanced, real s0) {
-      engine::world w;
-      systems::solver_settings st;
-      st.epsilon = real(0.1 * 0.066);
-      st.surface_gradient_slope = s0;
-      auto& f = put(w, c, st, surface);
-      passes(w, backend, threads, balanced);
-      auto ax = f.get<accel_x>(), ay = f.get<accel_y>();
-      auto gsx = f.get<grad_surface_x>(), gsy = f.get<grad_surface_y>();
-      return std::vector<std::vector<real>>{{ax.begin(), ax.end()}, {ay.begin(), ay.end()},
-                                            {gsx.begin(), gsx.end()}, {gsy.begin(), gsy.end()}};
-    };
+    auto accel = [&](bool balanced, real s0) { return accelerations(c, surface, backend, threads, balanced, s0); };
     const auto flat = accel(true, real(1e6)), blend = accel(true, real(0.01)), sym = accel(false, real(0.01));
     const double w = 1 / (1 + (0.02 * 0.02 + 0.01 * 0.01) / (0.01 * 0.01));
     for (std::size_t i = 0; i < c.x.size(); ++i) {
@@ -288,22 +293,12 @@ TEST_CASE("surface-gradient pressure: the weight follows the steepest surface in
   for (auto [backend, threads] : test::all_runs()) {
     CAPTURE(engine::backend_name(backend));
     CAPTURE(threads);
-    std::vector<real> gx, gy;
-    auto accel = [&](bool balanced, real s0) {
-      engine::world w;
-      systems::solver_settings st;
-      st.epsilon = real(0.1 * 0.066);
-      st.surface_gradient_slope = s0;
-      auto& f = put(w, c, st, surface);
-      passes(w, backend, threads, balanced);
-      auto ax = f.get<accel_x>(), ay = f.get<accel_y>();
-      auto gsx = f.get<grad_surface_x>(), gsy = f.get<grad_surface_y>();
-      gx.assign(gsx.begin(), gsx.end());
-      gy.assign(gsy.begin(), gsy.end());
-      return std::vector<std::vector<real>>{{ax.begin(), ax.end()}, {ay.begin(), ay.end()}};
-    };
     const real s0 = real(0.01);
-    const auto flat = accel(true, real(1e6)), sym = accel(false, s0), blend = accel(true, s0);
+    const auto flat = accelerations(c, surface, backend, threads, true, real(1e6)),
+               sym = accelerations(c, surface, backend, threads, false, s0),
+               blend = accelerations(c, surface, backend, threads, true, s0);
+    const auto& gx = blend[2];
+    const auto& gy = blend[3];
     int flat_but_blended = 0;
     for (std::size_t i = 0; i < c.x.size(); ++i) {
       double s2 = double(gx[i]) * gx[i] + double(gy[i]) * gy[i];
