@@ -11,7 +11,6 @@
 /// release has died down (a few crossings 2L/√(g d)), and while H ≪ the reservoir's depth.
 /// Always double precision, like the other references.
 
-#include <functional>
 #include <vector>
 
 namespace swsph::systems::analytic {
