@@ -24,8 +24,9 @@ struct outcome {
   std::uint64_t splits = 0;
 };
 
-/// The default zone: a rectangle holding 25 particles of the 12 x 12 lattice strictly inside.
-systems::refinement_zone square_zone() { return {0.35, 0.85, 0.35, 0.85, 0.9, {}}; }
+/// The default zone: a rectangle holding 25 particles of the 12 x 12 lattice (x, y = 0.35 .. 0.75), its edges half a
+/// spacing from the nearest particles (on the lattice, whether 0.35 counts as inside depends on the real type's rounding).
+systems::refinement_zone square_zone() { return {0.3, 0.8, 0.3, 0.8, 0.9, {}}; }
 
 outcome run(engine::backend_kind b, int threads, const systems::refinement_zone& zone = square_zone()) {
   engine::world w;
@@ -82,8 +83,10 @@ outcome run(engine::backend_kind b, int threads, const systems::refinement_zone&
     CHECK(g.index_of(id[i]) == i);
   }
   CHECK(std::abs(double(out.mass - before.mass)) <= 1e-14 * double(before.mass));
-  CHECK(std::abs(double(out.px - before.px)) <= 1e-12 * std::abs(double(before.px)));
-  CHECK(std::abs(double(out.py - before.py)) <= 1e-12 * std::abs(double(before.py)));
+  // Momentum to 1e-12 relative [float: 1e-6; each daughter's rescaled velocity is rounded to 6e-8 relative].
+  const double momentum_tol = sizeof(real) == 8 ? 1e-12 : 1e-6;
+  CHECK(std::abs(double(out.px - before.px)) <= momentum_tol * std::abs(double(before.px)));
+  CHECK(std::abs(double(out.py - before.py)) <= momentum_tol * std::abs(double(before.py)));
   return out;
 }
 }  // namespace
@@ -103,18 +106,21 @@ TEST_CASE("splitting conserves mass and momentum and builds the hexagon") {
     ++checked;
   }
   CHECK(checked == 25);
+  // Daughter masses to 1e-12 relative and distances to 1e-9 m [float: 1e-6 and 1e-6 m, the real type's rounding].
+  const double rel = sizeof(real) == 8 ? 1e-12 : 1e-6;
+  const real near = sizeof(real) == 8 ? real(1e-9) : real(1e-6);
   for (const auto& [id, t] : ref.by_id) {
     if (id < 144) continue;
     const auto& [x, y, m, u, v, p] = t;
     (void)u;
     (void)v;
-    CHECK(m == doctest::Approx(systems::split_vertex_fraction * 0.3 * 1000 * 0.01).epsilon(1e-12));
+    CHECK(m == doctest::Approx(systems::split_vertex_fraction * 0.3 * 1000 * 0.01).epsilon(rel));
     // Nearest parent at distance 0.048 with the same plug-in value.
     bool found = false;
     for (engine::particle_id_t parent = 0; parent < 144; ++parent) {
       const auto& [qx, qy, qm, qu, qv, qp] = ref.by_id.at(parent);
       (void)qm;
-      if (std::abs(std::hypot(x - qx, y - qy) - real(0.048)) < real(1e-9) && qp == p) {
+      if (std::abs(std::hypot(x - qx, y - qy) - real(0.048)) < near && qp == p) {
         found = true;
         // First daughter of a family along the parent's original velocity direction.
         (void)qu;
