@@ -7,6 +7,7 @@
 #include <cstring>
 #include <numeric>
 #include <random>
+#include <type_traits>
 
 #include "components/particle.hpp"
 #include "engine/particle_store.hpp"
@@ -153,7 +154,10 @@ TEST_CASE("erase compacts without swapping and forgets erased ids") {
 TEST_CASE("typed access is checked") {
   particle_store s("bed");
   s.add<components::position_x>();
-  CHECK_THROWS_AS(s.column_data<float>("position_x"), engine::lookup_error);
+  // The column is `real`: asking for the other floating type throws (float in a double build, double in a float one).
+  using other = std::conditional_t<std::is_same_v<real, double>, float, double>;
+  CHECK_THROWS_AS(s.column_data<other>("position_x"), engine::lookup_error);
+  CHECK_NOTHROW((void)s.column_data<real>("position_x"));
   CHECK_THROWS_AS(s.column_data<real>("nope"), engine::lookup_error);
   CHECK_THROWS_AS(s.add_column<int>("position_x"), engine::lookup_error);
   CHECK(s.has("particle_id"));
