@@ -25,6 +25,14 @@ particle_store make_store(std::size_t n) {
   }
   return s;
 }
+/// An empty set with a's columns holding copies of a's `rows` (a halo's first exchange).
+particle_store halo_copy(const particle_store& a, const std::vector<std::uint32_t>& rows) {
+  particle_store b("fluid");
+  b.add<components::position_x>();
+  b.add_column<float>("plugin_concentration");
+  b.unpack_rows(a.pack_rows(rows));
+  return b;
+}
 }  // namespace
 
 TEST_CASE("packed rows arrive with their ids and every column") {
@@ -72,11 +80,8 @@ TEST_CASE("consecutive rows pack to the bytes of the same rows packed one by one
 
 TEST_CASE("a refresh overwrites the rows of the packed ids in place") {
   auto a = make_store(6);
-  particle_store b("fluid");
-  b.add<components::position_x>();
-  b.add_column<float>("plugin_concentration");
   const std::vector<std::uint32_t> rows{1, 4};
-  b.unpack_rows(a.pack_rows(rows));
+  auto b = halo_copy(a, rows);
   a.get<components::position_x>()[4] = -5;
   a.get<components::position_x>()[1] = -7;
   const auto epoch = b.epoch();
@@ -88,11 +93,8 @@ TEST_CASE("a refresh overwrites the rows of the packed ids in place") {
 
 TEST_CASE("a refresh of some columns overwrites those and leaves the others as they were") {
   auto a = make_store(6);
-  particle_store b("fluid");
-  b.add<components::position_x>();
-  b.add_column<float>("plugin_concentration");
   const std::vector<std::uint32_t> rows{1, 4};
-  b.unpack_rows(a.pack_rows(rows));
+  auto b = halo_copy(a, rows);
   a.get<components::position_x>()[4] = -5;
   a.column_data<float>("plugin_concentration")[4] = 9.5f;
   const std::vector<std::string> only{"plugin_concentration"};
