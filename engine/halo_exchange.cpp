@@ -4,6 +4,7 @@
 #include "engine/halo_exchange.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <cstring>
 #include <iterator>
 #include <stdexcept>
@@ -70,23 +71,164 @@ void halo_build::declare(access& a) const {
   for (const auto& c : reach_columns_) a.read_column(set_, c);
 }
 
+bool follow_kept_halo(distributed_run& run, const particle_store& s) {
+  auto& k = run.kept;
+  if (!k.valid) return false;
+  const auto ids = s.ids().first(s.owned());
+  if (k.partitions != run.parts->partitions() || ids.size() != k.ids.size()) {
+    k.valid = false;
+    return false;
+  }
+  if (std::equal(ids.begin(), ids.end(), k.ids.begin())) return true;
+  // The same ids in another order (a cell sort): every kept id among the owned rows (there are as many) maps
+  // the kept rows to the new ones one to one.
+  const std::size_t n = ids.size();
+  std::vector<std::uint32_t> now(n);
+  for (std::size_t b = 0; b < n; ++b) {
+    if (!s.contains(k.ids[b])) {
+      k.valid = false;
+      return false;
+    }
+    const auto r = s.index_of(k.ids[b]);
+    if (r >= n) {
+      k.valid = false;
+      return false;
+    }
+    now[b] = static_cast<std::uint32_t>(r);
+  }
+  std::vector<double> x(n), y(n);
+  std::vector<std::uint8_t> sent(n);
+  for (std::size_t b = 0; b < n; ++b) {
+    x[now[b]] = k.x[b];
+    y[now[b]] = k.y[b];
+    sent[now[b]] = k.sent[b];
+  }
+  k.x = std::move(x);
+  k.y = std::move(y);
+  k.sent = std::move(sent);
+  k.ids.assign(ids.begin(), ids.end());
+  for (auto& rows : run.halo_rows_to) {
+    for (auto& r : rows) r = now[r];
+    std::sort(rows.begin(), rows.end());
+  }
+  run.halo_layers.assign(1, run.halo_rows_to);
+  return true;
+}
+
+bool halo_build::kept_rows_hold(distributed_run& run, double& widest) {
+  // (See the header.) A row sent to every other rank needs nothing. Another row whose box of half-width
+  // max(T, reach) still lies in the one of half-width R_b it had when chosen meets no part it was not sent to;
+  // the others are asked: the parts their box of half-width T meets (halo_of_owned, its own cells), and for a
+  // reach beyond T the parts that box meets.
+  const auto& k = run.kept;
+  auto& comm = *run.comm;
+  const int rank = comm.rank(), ranks = comm.size();
+  const double lim = k.radius * (1 - 1e-9), T = k.inner;
+  const std::size_t owned = px_.size();
+  check_rows_.clear();
+  check_x_.clear();
+  check_y_.clear();
+  widest = 0;
+  const auto sent_to = [&](std::uint32_t i, int r) {
+    const auto& rows = run.halo_rows_to[static_cast<std::size_t>(r)];
+    return std::binary_search(rows.begin(), rows.end(), i);
+  };
+  bool holds = true;
+  std::vector<double> wx, wy, wr;
+  for (std::size_t i = 0; i < owned; ++i) {
+    const double reach = reach_of_[i];
+    if (k.sent[i] > 0) widest = std::max(widest, reach);
+    if (k.sent[i] == 2) continue;
+    const double d = std::max(std::abs(px_[i] - k.x[i]), std::abs(py_[i] - k.y[i]));
+    if (d + T > lim) {
+      check_rows_.push_back(static_cast<std::uint32_t>(i));
+      check_x_.push_back(px_[i]);
+      check_y_.push_back(py_[i]);
+    }
+    if (reach > T && reach + d > lim) {
+      if (k.sent[i] == 0) {
+        wx.push_back(px_[i]);
+        wy.push_back(py_[i]);
+        wr.push_back(reach);
+      } else {
+        for (int r : run.parts->ranks_meeting(px_[i] - reach, py_[i] - reach, px_[i] + reach, py_[i] + reach))
+          if (r != rank && !sent_to(static_cast<std::uint32_t>(i), r)) holds = false;
+      }
+    }
+  }
+  if (!wx.empty() && crossing_reach(*run.parts, rank, ranks, wx, wy, wr, &run.reach_cells) > 0) holds = false;
+  if (holds && !check_rows_.empty()) {
+    halo_of_owned(*run.parts, rank, ranks, check_x_, check_y_, T, check_to_, &run.kept_cells);
+    for (std::size_t r = 0; holds && r < check_to_.size(); ++r)
+      for (const auto m : check_to_[r])
+        if (!sent_to(check_rows_[m], static_cast<int>(r))) {
+          holds = false;
+          break;
+        }
+  }
+  return holds;
+}
+
 void halo_build::run(step_context& ctx) {
   auto& run = ctx.write_resource<distributed_run>(distributed_resource);
   auto& comm = *run.comm;
   auto& s = ctx.structural(set_);
   s.drop_halo();
-  // R: the largest reach that crosses into another rank's part, over every particle wherever it is owned.
   const auto x = s.column_data<real>(x_), y = s.column_data<real>(y_);
   px_.assign(x.begin(), x.end());
   py_.assign(y.begin(), y.end());
   reach_of_.assign(s.size(), 0.0);
   reach_(ctx, reach_of_);
-  run.halo_radius =
-      comm.max(crossing_reach(*run.parts, comm.rank(), comm.size(), px_, py_, reach_of_, &run.reach_cells));
-  // Halo: the owned rows within R of another rank's part (every row is at its owner, halo_migrate: no owner
-  // is asked again).
-  halo_of_owned(*run.parts, comm.rank(), comm.size(), px_, py_, run.halo_radius, run.halo_rows_to, &run.halo_cells);
   const std::size_t owned = s.size();
+  // The kept halo, where it still holds on every rank (see the header): one gather of (holds here, U).
+  bool keep = false;
+  if (margin_ > 0) {
+    double bound[2] = {1, 0};
+    if (follow_kept_halo(run, s))
+      bound[0] = kept_rows_hold(run, bound[1]) ? 1 : 0;
+    else
+      bound[0] = 0;
+    std::string mine(sizeof bound, '\0');
+    std::memcpy(mine.data(), bound, sizeof bound);
+    double U = 0;
+    keep = true;
+    for (const auto& bytes : comm.all_gather_bytes(mine)) {
+      double b[2];
+      std::memcpy(b, bytes.data(), sizeof b);
+      keep = keep && b[0] > 0;
+      U = std::max(U, b[1]);
+    }
+    keep = keep && U <= run.kept.inner;
+    if (keep) run.halo_radius = run.kept.inner;
+  }
+  if (!keep) {
+    // R: the largest reach that crosses into another rank's part, over every particle wherever it is owned.
+    const double R =
+        comm.max(crossing_reach(*run.parts, comm.rank(), comm.size(), px_, py_, reach_of_, &run.reach_cells));
+    run.halo_radius = R * (1 + margin_);
+    run.kept.inner = R * (1 + margin_ / 2);
+    // Halo: the owned rows within the radius of another rank's part (every row is at its owner, halo_migrate:
+    // no owner is asked again).
+    halo_of_owned(*run.parts, comm.rank(), comm.size(), px_, py_, run.halo_radius, run.halo_rows_to,
+                  &run.halo_cells);
+    ++run.halo_rebuilds;
+    auto& k = run.kept;
+    k.valid = margin_ > 0;
+    if (k.valid) {
+      k.radius = run.halo_radius;
+      k.partitions = run.parts->partitions();
+      k.ids.assign(s.ids().begin(), s.ids().end());
+      k.x = px_;
+      k.y = py_;
+      k.sent.assign(owned, 0);
+      for (const auto& rows : run.halo_rows_to)
+        for (const auto r : rows) ++k.sent[r];
+      const auto others = static_cast<std::uint8_t>(comm.size() - 1);
+      for (auto& c : k.sent) c = c == 0 ? 0 : c == others ? 2 : 1;
+    }
+  } else {
+    ++run.halo_kept_steps;
+  }
   if (run.keep_build_ids) run.build_ids.assign(s.ids().begin(), s.ids().end());
   run.halo_columns.reset();
   if (columns_) {
@@ -99,6 +241,7 @@ void halo_build::run(step_context& ctx) {
   run.owned_at_build = owned;
   ctx.report("halo_rows", static_cast<double>(run.halo.rows_received));
   ctx.report("halo_bytes", static_cast<double>(run.halo.bytes_received));
+  if (margin_ > 0) ctx.report("halo_kept", keep ? 1.0 : 0.0);
 }
 
 std::string halo_build::detail() const {
@@ -121,7 +264,25 @@ void halo_migrate::run(step_context& ctx) {
   px_.assign(x.begin(), x.end());
   py_.assign(y.begin(), y.end());
   // (Cells of the last halo radius for the owner queries, the build's: any size gives the same owners.)
-  owners_and_halo(*run.parts, comm.rank(), comm.size(), px_, py_, run.halo_radius, owner_, nullptr, &run.halo_cells);
+  if (follow_kept_halo(run, s)) {
+    // A row sent to no other rank had its box of half-width R_b meet this rank's part only: within R_b of where
+    // it was then, it is still here. Only the others are asked.
+    const auto& k = run.kept;
+    const double lim = k.radius * (1 - 1e-9);
+    near_.clear();
+    for (std::size_t i = 0; i < px_.size(); ++i)
+      if (k.sent[i] > 0 || !(std::max(std::abs(px_[i] - k.x[i]), std::abs(py_[i] - k.y[i])) <= lim))
+        near_.push_back(static_cast<std::uint32_t>(i));
+    std::vector<double> nx(near_.size()), ny(near_.size());
+    for (std::size_t m = 0; m < near_.size(); ++m) nx[m] = px_[near_[m]], ny[m] = py_[near_[m]];
+    owners_and_halo(*run.parts, comm.rank(), comm.size(), nx, ny, run.halo_radius, near_owner_, nullptr,
+                    &run.halo_cells);
+    owner_.assign(px_.size(), comm.rank());
+    for (std::size_t m = 0; m < near_.size(); ++m) owner_[near_[m]] = near_owner_[m];
+  } else {
+    owners_and_halo(*run.parts, comm.rank(), comm.size(), px_, py_, run.halo_radius, owner_, nullptr,
+                    &run.halo_cells);
+  }
   run.migration = migrate_rows(comm, s, owner_);
   ctx.report("migrated_rows", static_cast<double>(run.migration.rows_sent));
   ctx.report("migration_bytes", static_cast<double>(run.migration.bytes_received));
@@ -266,6 +427,7 @@ std::vector<std::uint32_t> extend_halo(distributed_run& run, particle_store& s, 
   auto& comm = *run.comm;
   const double R = comm.max(radius);
   if (!(R > run.halo_radius)) return {};
+  run.kept.valid = false;  // (the next build chooses the rows again)
   const std::size_t owned = s.owned();
   const auto cx = s.column_data<real>(std::string(x)), cy = s.column_data<real>(std::string(y));
   const std::vector<double> px(cx.begin(), cx.begin() + static_cast<std::ptrdiff_t>(owned)),

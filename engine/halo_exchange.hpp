@@ -66,6 +66,23 @@ struct distributed_run {
   /// The partition's answers per lattice cell, kept between steps (engine/partition_cells.hpp): for the halo
   /// radius (halo_build, halo_migrate) and for the reach (halo_build's crossing_reach).
   partition_cells halo_cells, reach_cells;
+  partition_cells kept_cells;  ///< for the checks of a kept halo (radius T), halo_build
+  /// The halo kept between steps (a halo_build with a margin, see there): the rows of the last full build were
+  /// chosen for `radius` around the positions the owned rows had then; while that still covers every row the
+  /// step's halo needs, the next builds send the same rows again with their current values, and halo_migrate
+  /// asks the owner only of the rows near the cuts. Dropped by any change of the owned rows other than a
+  /// reordering (migration, splitting, merging, open boundaries, a rebalance), a new partition and extend_halo.
+  struct kept_halo {
+    bool valid = false;
+    double radius = 0;                      ///< R_b, the radius the rows were chosen for
+    double inner = 0;                       ///< T, the radius they must still cover (between R and R_b)
+    std::uint64_t partitions = 0;           ///< decomposition::partitions() then
+    std::vector<particle_id_t> ids;         ///< the owned rows' ids, row by row, that x, y and sent are for
+    std::vector<double> x, y;               ///< their positions when the rows were chosen
+    std::vector<std::uint8_t> sent;         ///< per row: copied to no other rank (0), to some (1), to all (2)
+  } kept;
+  std::uint64_t halo_rebuilds = 0;           ///< halo_build calls that chose the rows, over the run
+  std::uint64_t halo_kept_steps = 0;         ///< halo_build calls that sent the kept rows again
   std::vector<std::uint32_t> changed;        ///< halo rows whose watched column the last refresh changed
   std::size_t owned_at_build = 0;            ///< owned rows when the last build copied its halo
   exchange_stats migration, halo, refresh;   ///< what the last migration / build / refresh moved
@@ -90,7 +107,9 @@ struct distributed_run {
   } balance;
 };
 
-/// Migrates the rows of one set to their owners (see the file comment).
+/// Migrates the rows of one set to their owners (see the file comment). While the halo is kept (halo_build),
+/// only the rows sent to another rank, or moved farther than the kept radius, can have left this rank's part,
+/// and only their owners are asked.
 class halo_migrate final : public system {
  public:
   /// `x`, `y`: the coordinate columns of `set`.
@@ -105,10 +124,25 @@ class halo_migrate final : public system {
  private:
   std::string set_, x_, y_;
   std::vector<double> px_, py_;
-  std::vector<int> owner_;
+  std::vector<int> owner_, near_owner_;
+  std::vector<std::uint32_t> near_;
 };
 
 /// Builds the halo of one set (see the file comment).
+///
+/// With a margin m > 0 (halo_build::keep_with, mpi.halo_margin) a full build chooses the rows within
+/// R_b = (1 + m)·R of another part (R the crossing reach over the ranks) and sets T = (1 + m/2)·R. The next
+/// builds send the same rows again, with their current values and without choosing them, while they still hold
+/// a halo of radius T that bounds the crossing reach: every rank holds the rows of that build (in the same or
+/// another order: a cell sort), under the same partition; U, the largest reach of the rows sent anywhere (over
+/// the ranks), is at most T; and every row not sent to every other rank, d_i its largest coordinate
+/// displacement since it was chosen, meets with its box of half-width max(T, reach_i) only parts it was sent
+/// to: granted where d_i + max(T, reach_i) ≤ R_b (the box lies in the one it had when chosen, which met only
+/// those), asked of the partition otherwise (halo_of_owned for T, with cells of its own). Every row within T of
+/// part r is then sent to r, and no row sent nowhere crosses, so the crossing reach is at most U ≤ T: the halo
+/// is a superset of the one a full build gives, and the answer the same bits (the pair passes list only the
+/// pairs within their support, sorted by id). Otherwise every rank chooses the rows again. Counter halo_kept
+/// (1 in a step that kept them).
 class halo_build final : public system {
  public:
   /// The reach (support radius of a pair pass) of each owned row, written to the vector (resized to the owned
@@ -130,14 +164,27 @@ class halo_build final : public system {
   void limit_to(std::optional<std::vector<std::string>> columns) { columns_ = std::move(columns); }
   /// The columns it sends (nullopt: every column).
   const std::optional<std::vector<std::string>>& columns() const { return columns_; }
+  /// Keeps the halo between steps with margin `m` (see above; 0, the default: a full build every step).
+  void keep_with(double m) { margin_ = m; }
 
  private:
   std::string set_, x_, y_;
   std::vector<std::string> reach_columns_;
   reach_function reach_;
   std::optional<std::vector<std::string>> columns_;
+  double margin_ = 0;
   std::vector<double> px_, py_, reach_of_;
+  std::vector<std::uint32_t> check_rows_;
+  std::vector<double> check_x_, check_y_;
+  std::vector<std::vector<std::uint32_t>> check_to_;
+  /// Whether the kept rows still hold here (see above); `widest`: the largest reach of the rows sent anywhere.
+  bool kept_rows_hold(distributed_run& run, double& widest);
 };
+
+/// Makes run.kept follow the owned rows of `s`: true when they hold the same ids row by row, or the same ids
+/// in another order (the state and run.halo_rows_to are then carried to the new rows, each list ascending
+/// again); false (and the state dropped) otherwise, or when the partition changed or nothing is kept.
+bool follow_kept_halo(distributed_run& run, const particle_store& s);
 
 /// Refreshes the halo rows of one set with their owners' values.
 class halo_refresh final : public system {

@@ -374,6 +374,9 @@ int run_case(run_options ro, engine::communicator& comm) {
     balance_json += ",\"max_imbalance_after_rebalance\":" + systems::format_exact(after);
     // Steps whose depth solve grew a support past the halo radius near a cut (engine::extend_halo).
     balance_json += ",\"halo_extensions\":" + std::to_string(dist_state->halo_extensions);
+    // Halo builds that chose the rows, and those that sent the kept rows again (mpi.halo_margin).
+    balance_json += ",\"halo_rebuilds\":" + std::to_string(dist_state->halo_rebuilds) +
+                    ",\"halo_kept_steps\":" + std::to_string(dist_state->halo_kept_steps);
     if (root)
       spdlog::info("load balance: {} checks, {} rebalances, largest imbalance {:.3f}, last {:.3f}", b.checks,
                    b.records.size(), b.max_imbalance, b.last_imbalance);

@@ -103,7 +103,9 @@
 ///                max/mean − 1 of the ranks' loads exceeds it), balance_by (particles | neighbours: each particle
 ///                weighs 1, or 1 + its pair count; engine/load_balance.hpp), decomposition (hilbert |
 ///                bisection: Zoltan's Hilbert space-filling curve or recursive coordinate bisection, for the
-///                set-up's partition and every rebalance)
+///                set-up's partition and every rebalance), halo_margin (0.1: the halo's rows are chosen this
+///                fraction wider than the search's reach and sent again in the next steps while they still
+///                cover it; 0: chosen every step; engine/halo_exchange.hpp)
 ///   [[gauge]]    name, x, y (2-D), measured (column in the reference file, default "<name>_m"): depth /
 ///                surface / velocity series written to gauges.csv after every step and at every output; or file =
 ///                "points.csv" alone (header with name|gauge, x|x_m, y|y_m: one gauge per row, names lower-cased), or (2-D)
@@ -303,6 +305,7 @@ struct mpi_config {
   double rebalance_threshold = 0.10;   ///< repartition when max/mean − 1 exceeds this
   std::string balance_by = "particles";  ///< particles | neighbours (1 + the pair count)
   std::string decomposition = "hilbert";  ///< hilbert (Zoltan HSFC) | bisection (Zoltan RCB)
+  double halo_margin = 0.1;            ///< the halo chosen this fraction wider and kept between steps (0: rebuilt)
 };
 
 /// Particle merging (scheme.md §18).

@@ -433,6 +433,7 @@ void simulation::restore_lists(const std::vector<id_list>& lists, const std::vec
     dist.halo_rows_to = std::move(rows_to);
     dist.owned_at_build = owned;
     dist.halo_radius = 0;
+    dist.kept.valid = false;  // (the next build chooses its rows)
     dist.changed.clear();
     dist.build_ids.assign(f.ids().begin(), f.ids().begin() + static_cast<std::ptrdiff_t>(owned));  // load_balance
   }

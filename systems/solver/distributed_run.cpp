@@ -74,10 +74,13 @@ void register_distributed_systems(engine::system_registry& r) {
                out[i] = static_cast<double>(support * skin *
                                             std::max(h[i], predicted_smoothing_length(h[i], dt, D[i], inv_dm)));
            };
-           return std::make_unique<engine::halo_build>(
+           auto build = std::make_unique<engine::halo_build>(
                "fluid", std::string(position_x::label), std::string(position_y::label),
                std::vector<std::string>{std::string(smoothing_length::label), std::string(continuity_rate::label)},
                reach);
+           // The halo kept between steps (mpi.halo_margin): chosen (1 + m) times wider, sent again while it covers.
+           build->keep_with(p.number("halo_margin", 0));
+           return build;
          }});
   r.add({"halo_refresh_depth", "halo rows take their owners' depth solve (watching the search h)", "builtin",
          [](const engine::parameters&) {

@@ -226,6 +226,7 @@ engine::pipeline_recipe simulation::make_recipe(bool initialisation) {
   p.set("rebalance_threshold", case_.mpi.rebalance_threshold);
   p.set("rebalance_every", static_cast<std::int64_t>(case_.mpi.rebalance_every));
   p.set("balance_by", case_.mpi.balance_by);
+  p.set("halo_margin", case_.mpi.halo_margin);
   p.set("every_steps", static_cast<std::int64_t>(case_.sort_every));
   p.set("displacement_fraction", case_.sort_displacement);
   p.set("new_fraction", case_.sort_new_fraction);

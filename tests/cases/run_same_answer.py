@@ -3,6 +3,7 @@
 
 Usage: run_same_answer.py MPIEXEC SWSPH CASE OUT NP [--drop-table NAME]... [--append FILE]... [--set k=v]...
                           [--second-set k=v]... [--expect-rebalances THRESHOLD] [--expect-halo-extensions yes]
+                          [--expect-halo-kept yes]
 
 With NP = 1 the second run is a plain one-rank run too, with the --second-set overrides (e.g. another cell-sort
 policy: the answer must not depend on the store's order either).
@@ -20,6 +21,9 @@ With --expect-rebalances THRESHOLD the NP-rank run must also have rebalanced (ru
 and every rebalance must have left an imbalance at most THRESHOLD (max_imbalance_after_rebalance).
 With --expect-halo-extensions yes the NP-rank run's depth solve must have widened the halo within a step at
 least once (run_summary.json: halo_extensions > 0; engine::extend_halo), so that the same answer covers that path.
+With --expect-halo-kept yes the NP-rank run must have sent a kept halo again in some steps and chosen its rows
+again in others after the first (run_summary.json: halo_kept_steps > 0, halo_rebuilds > 1; mpi.halo_margin), so that
+the same answer covers both.
 Exit 0 when all agree, 1 with the first difference otherwise.
 """
 import csv
@@ -173,7 +177,7 @@ def main():
     args = sys.argv[1:]
     mpiexec, swsph, case, out, np_ = args[:5]
     drop, sets, extra, more = parse_case_options(args, 5, ("--second-set", "--expect-rebalances",
-                                                           "--expect-halo-extensions"))
+                                                           "--expect-halo-extensions", "--expect-halo-kept"))
     second = [a for v in more["--second-set"] for a in ("--set", v)]
     expect_rebalances = float(more["--expect-rebalances"][-1]) if more["--expect-rebalances"] else None
     local_case = prepare_case(case, out, drop, extra)
@@ -204,6 +208,14 @@ def main():
             fail("the halo was never extended within a step on %s ranks (run_summary.json: halo_extensions %r)"
                  % (np_, extensions))
         rebalanced += ", %d halo extensions" % extensions
+    if more["--expect-halo-kept"]:
+        with open(os.path.join(many, "run_summary.json")) as f:
+            summary = json.load(f)
+        kept, rebuilt = summary.get("halo_kept_steps", 0), summary.get("halo_rebuilds", 0)
+        if kept < 1 or rebuilt < 2:
+            fail("the halo was not both kept and chosen again on %s ranks (run_summary.json: halo_kept_steps %r, "
+                 "halo_rebuilds %r)" % (np_, kept, rebuilt))
+        rebalanced += ", halo kept in %d builds, chosen in %d" % (kept, rebuilt)
     print("same answer on 1 and %s ranks%s: %d frames of %d particles bit for bit, mass balance byte for byte"
           % (np_, " (" + " ".join(second[1::2]) + ")" if second else "", frames, particles) + rebalanced)
 

@@ -78,9 +78,11 @@ swsph_same_answer_test(mpi_run_dbdb_split_merge_np4 4 dbdb/case.toml --append ${
 # repartitioned several times: a block of water sliding across the set-up's cut on 2 ranks (by particles;
 # tests/mpi/moving_block.toml, the imbalance grows by about 0.07 in 4 steps), and DBDB with splitting on 4
 # ranks (by neighbours: split daughters weighed by the mean); the block also cut by recursive bisection. The same answer as one rank, rebalances > 0, and
-# every rebalance leaving an imbalance at most the threshold.
+# every rebalance leaving an imbalance at most the threshold; the block's halo both kept between steps and chosen
+# again (after migrations and rebalances).
 swsph_same_answer_test(mpi_run_moving_block_rebalance_np2 2 ../tests/mpi/moving_block.toml
-                       --set mpi.rebalance_every=4 --set mpi.rebalance_threshold=0.05 --expect-rebalances 0.05)
+                       --set mpi.rebalance_every=4 --set mpi.rebalance_threshold=0.05 --expect-rebalances 0.05
+                       --expect-halo-kept yes)
 swsph_same_answer_test(mpi_run_moving_block_bisection_np2 2 ../tests/mpi/moving_block.toml --set mpi.decomposition=bisection
                        --set mpi.rebalance_every=4 --set mpi.rebalance_threshold=0.05 --expect-rebalances 0.05)
 swsph_same_answer_test(mpi_run_dbdb_rebalance_np4 4 dbdb/case.toml --set time.end=0.1 --set time.output_interval=0.05
@@ -115,9 +117,15 @@ swsph_same_answer_test(mpi_run_channel_hump_np2 2 channel_hump/case.toml --set t
 # A wide short channel (tests/mpi/wide_channel.toml, 5000 particles) whose rank cuts cross both boundaries: the
 # buffer states, the new fluid's templates and the leaving fluid come from several ranks.
 swsph_same_answer_test(mpi_run_wide_channel_np2 2 ../tests/mpi/wide_channel.toml)
-swsph_same_answer_test(mpi_run_wide_channel_np4 4 ../tests/mpi/wide_channel.toml)
+swsph_same_answer_test(mpi_run_wide_channel_np4 4 ../tests/mpi/wide_channel.toml --expect-halo-kept yes)
+# The box obstacle keeps its halo between steps (mpi.halo_margin 0.1, engine/halo_exchange.hpp: the rows chosen
+# 10 % wider, sent again while they cover, also across the cell sorts) and chooses it again when rows migrate or
+# the reach outgrows it: both are required here (run_summary.json). With mpi.halo_margin = 0 it is chosen every
+# step; the same answer either way.
 swsph_same_answer_test(mpi_run_box_obstacle_np2 2 box_obstacle/case.toml --set time.end=0.06
-                       --set time.output_times=[])
+                       --set time.output_times=[] --expect-halo-kept yes)
+swsph_same_answer_test(mpi_run_box_obstacle_rebuilt_np2 2 box_obstacle/case.toml --set time.end=0.06
+                       --set time.output_times=[] --set mpi.halo_margin=0)
 
 # Checkpoints over MPI (tests/cases/run_restart_same_answer.py): a run checkpointed at T1 on FIRST ranks and
 # restarted from it on each of the THEN rank counts to T2 gives the straight run's answer, every column of every

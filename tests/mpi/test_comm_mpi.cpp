@@ -3,11 +3,13 @@
 // partition, independent of the order the points are given in) and a migration of particle rows to their
 // owners that keeps every particle exactly once; owners, halo destinations and crossing reaches by lattice cells
 // (engine/partition_cells.hpp) as each point's own queries; the load_balance system evening out a set its cuts
-// left uneven.
+// left uneven; a halo kept between steps holding every row a halo chosen afresh holds, with its owners' values,
+// through moves, reorderings and migrations.
 #define DOCTEST_CONFIG_IMPLEMENT
 #include <doctest/doctest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstring>
 #include <map>
 #include <random>
@@ -15,11 +17,13 @@
 #include "components/particle.hpp"
 #include "engine/comm.hpp"
 #include "engine/decomposition.hpp"
+#include "engine/halo_exchange.hpp"
 #include "engine/load_balance.hpp"
 #include "engine/particle_store.hpp"
 #include "engine/pipeline.hpp"
 #include "engine/row_exchange.hpp"
 #include "engine/scheduler.hpp"
+#include "engine/step_context.hpp"
 #include "engine/world.hpp"
 
 using namespace swsph;
@@ -336,6 +340,124 @@ TEST_CASE("load_balance repartitions a set its cuts left uneven: even parts, eve
   CHECK(log.checks == 2);
   CHECK(log.records.size() == 1);
   CHECK(run.parts->partitions() == partitions);
+}
+
+TEST_CASE("a kept halo holds every row a halo chosen afresh would, with the owners' values, over moves, sorts and migrations") {
+  auto& c = *g_comm;
+  world w;
+  auto& s = w.add_set("fluid");
+  s.add<components::position_x>();
+  s.add<components::position_y>();
+  auto p = my_points(3000, 2);
+  for (std::size_t i = 0; i < p.id.size(); ++i) {
+    s.reserve_ids_below(p.id[i]);
+    const auto row = s.append(1);
+    s.get<components::position_x>()[row] = static_cast<real>(p.x[i]);
+    s.get<components::position_y>()[row] = static_cast<real>(p.y[i]);
+  }
+  auto& run = w.emplace<distributed_run>(std::string(distributed_resource));
+  run.comm = &c;
+  run.parts = make_decomposition(c, 2, decomposition_method::hilbert);
+  migrate_rows(c, s, run.parts->partition(p.x, p.y, p.w, p.id));
+  // Each particle's reach from its id and a factor the steps below change (a wider one forces a new choice):
+  // one in 50 reaches twice as far and stays put, so that the rows that move (and must still be sent when the
+  // wide reach crosses) have a reach well inside the kept radius.
+  double grow = 1;
+  const auto reach_of = [&grow](std::uint64_t id) { return grow * (id % 50 == 0 ? 1.2 : 0.6); };
+  pipeline pl;
+  pl.emplace<halo_migrate>("fluid", std::string(components::position_x::label), std::string(components::position_y::label));
+  auto& build = pl.emplace<halo_build>(
+      "fluid", std::string(components::position_x::label), std::string(components::position_y::label),
+      std::vector<std::string>{std::string(particle_id::label)}, [&](step_context& ctx, std::vector<double>& out) {
+        const auto ids = ctx.read<particle_id>("fluid");
+        for (std::size_t i = 0; i < out.size(); ++i) out[i] = reach_of(ids[i]);
+      });
+  build.keep_with(0.25);
+  pl.build();
+  auto sched = make_scheduler(backend_kind::serial, 1);
+  sched->prepare(pl);
+  std::uint64_t reordered_kept = 0;
+  for (int step = 0; step < 24; ++step) {
+    CAPTURE(step);
+    if (step == 12) grow = 1.3;
+    const auto kept_before = run.halo_kept_steps;
+    sched->run_step(w);
+    const bool kept = run.halo_kept_steps > kept_before;
+    // What a fresh choice gives: the crossing reach over every rank's owned rows, and the rows of the other
+    // ranks whose box of that half-width meets this rank's part.
+    const std::size_t owned = s.owned();
+    auto x = s.get<components::position_x>(), y = s.get<components::position_y>();
+    auto ids = s.ids();
+    for (std::size_t i = 0; i < owned; ++i) REQUIRE(run.parts->owner_of(x[i], y[i]) == c.rank());
+    std::vector<double> ox(x.begin(), x.begin() + static_cast<std::ptrdiff_t>(owned)),
+        oy(y.begin(), y.begin() + static_cast<std::ptrdiff_t>(owned)), reach(owned);
+    for (std::size_t i = 0; i < owned; ++i) reach[i] = reach_of(ids[i]);
+    const double R = c.max(crossing_reach(*run.parts, c.rank(), c.size(), ox, oy, reach));
+    REQUIRE(R > 0);
+    CHECK(run.halo_radius >= R);
+    struct row {
+      std::uint64_t id;
+      double x, y;
+    };
+    std::string mine(owned * sizeof(row), '\0');
+    for (std::size_t i = 0; i < owned; ++i) {
+      const row r{ids[i], static_cast<double>(x[i]), static_cast<double>(y[i])};
+      std::memcpy(mine.data() + i * sizeof(row), &r, sizeof r);
+    }
+    std::map<std::uint64_t, std::pair<double, double>> halo;
+    for (std::size_t i = owned; i < s.size(); ++i)
+      halo[ids[i]] = {static_cast<double>(x[i]), static_cast<double>(y[i])};
+    CHECK(halo.size() == s.halo_rows());
+    const auto all = c.all_gather_bytes(mine);
+    std::size_t needed = 0;
+    for (int r = 0; r < c.size(); ++r) {
+      if (r == c.rank()) continue;
+      const auto& bytes = all[static_cast<std::size_t>(r)];
+      for (std::size_t k = 0; k < bytes.size() / sizeof(row); ++k) {
+        row e;
+        std::memcpy(&e, bytes.data() + k * sizeof(row), sizeof e);
+        const auto meet = run.parts->ranks_meeting(e.x - R, e.y - R, e.x + R, e.y + R);
+        const auto it = halo.find(e.id);
+        if (std::find(meet.begin(), meet.end(), c.rank()) != meet.end()) {
+          ++needed;
+          CHECK(it != halo.end());
+        }
+        if (it != halo.end()) {  // (a kept row beyond the fresh halo holds its owner's values too)
+          CHECK(bits(it->second.first) == bits(e.x));
+          CHECK(bits(it->second.second) == bits(e.y));
+        }
+      }
+    }
+    CHECK(needed > 0);
+    if (kept && step % 4 == 3) ++reordered_kept;
+    // Between steps: the halo dropped, small moves; every fourth step a reordering of the owned rows (a cell
+    // sort), every seventh a jump across the plane for a few rows (migration).
+    s.drop_halo();
+    auto mx = s.get<components::position_x>(), my = s.get<components::position_y>();
+    // (Each moving row drifts 0.1 a step in a direction of its own, where that keeps it in this rank's part,
+    // so that the displacements since the rows were chosen add up over the steps that keep them.)
+    const auto mid = s.ids();
+    for (std::size_t i = 0; i < s.size(); ++i) {
+      if (mid[i] % 50 == 0) continue;
+      const double a = 2.4 * static_cast<double>(mid[i]);
+      const double nx = static_cast<double>(mx[i]) + 0.1 * std::cos(a), ny = static_cast<double>(my[i]) + 0.1 * std::sin(a);
+      if (run.parts->owner_of(nx, ny) != c.rank()) continue;
+      mx[i] = static_cast<real>(nx);
+      my[i] = static_cast<real>(ny);
+    }
+    if (step % 7 == 6)
+      for (std::size_t i = 0; i < s.size(); i += 97) mx[i] = static_cast<real>(100.0 - static_cast<double>(mx[i]));
+    if (step % 4 == 2) {
+      std::vector<std::uint32_t> order(s.size());
+      for (std::size_t i = 0; i < order.size(); ++i) order[i] = static_cast<std::uint32_t>(order.size() - 1 - i);
+      s.reorder(order);
+    }
+  }
+  // Both paths taken: kept halos (also right after a reordering) and new choices (after migrations and the
+  // wider reach).
+  CHECK(run.halo_kept_steps > 0);
+  CHECK(run.halo_rebuilds > 2);
+  CHECK(c.sum(reordered_kept) > 0);
 }
 
 int main(int argc, char** argv) {

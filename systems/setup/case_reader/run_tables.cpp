@@ -130,6 +130,7 @@ void read_mpi_table(const std::string& path, const toml::table& tab, case_config
   table_reader t(path, "mpi", tab);
   c.mpi.rebalance_every = read_count(t, "rebalance_every", 20, 0);
   c.mpi.rebalance_threshold = read_nonneg(t, "rebalance_threshold", 0.10);
+  c.mpi.halo_margin = read_nonneg(t, "halo_margin", 0.1);
   if (auto k = t.text("balance_by")) {
     if (*k != "particles" && *k != "neighbours") t.fail("balance_by", "particles or neighbours, got '" + *k + "'");
     c.mpi.balance_by = *k;
