@@ -84,7 +84,6 @@ void read_splitting_table(const std::string& path, const toml::table& tab, case_
 }
 
 void read_merging_table(const std::string& path, const toml::table& tab, case_config& c) {
-  const bool two_d = c.dimension == 2;
   table_reader t(path, "merging", tab);
   auto& mg = c.merging;
   mg.enabled = true;
