@@ -32,7 +32,9 @@
 /// particle's own slope, 0.024 with S_i; the symmetric form 0.026).
 /// The price where w > 0: the pressure force is not antisymmetric pairwise (momentum conserved only to the
 /// truncation error), and the wall images enter there only through their dissipation and the depth (a particle
-/// pressed to a wall sees its summed depth rise above its neighbours'). Not available with open boundaries. Cost:
+/// pressed to a wall sees its summed depth rise above its neighbours'). Buffer particles of open boundaries enter the
+/// pressure part A⁰ like images (their one-way pair at rest) and ∇̃η with the bed on particle i's plane
+/// (gradients.hpp); the weight's S_i takes fluid neighbours only. Cost:
 /// each pair's stabiliser is evaluated twice (with and without the velocities): internal_forces about 22 % slower
 /// on DBDB 0.015 m (README, Still water on a shore).
 ///

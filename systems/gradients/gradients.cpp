@@ -98,7 +98,8 @@ void gradients::run(engine::step_context& ctx) {
       const real reach2 = kappa * kappa * h[i] * h[i];
       matrix2 M = matrix2::Zero();
       real a = 0, sd[2] = {0, 0}, su[2] = {0, 0}, sv[2] = {0, 0}, sb[2] = {0, 0};
-      // One neighbour's share of α, L and the three gradient sums (fluid and buffer particles alike).
+      // A buffer particle's share of α, L, the three gradient sums and, with the surface gradient, of the bed's
+      // part Σ V_o (b_o − b_i) ∇W, with the bed at the buffer particle b_o = b_i + ∇b_i · (x_o − x_i) (header).
       auto add = [&](real dx, real dy, real mj, real Vj, real dj, real uj, real vj) {
         const real r2 = dx * dx + dy * dy;
         if (r2 >= reach2 || r2 <= real(1e-18)) return;
@@ -117,6 +118,11 @@ void gradients::run(engine::step_context& ctx) {
         su[1] += ddu * wy;
         sv[0] += ddv * wx;
         sv[1] += ddv * wy;
+        if (surface_) {
+          const real ddb = -Vj * (bgx[i] * dx + (dim == 2 ? bgy[i] * dy : real(0)));
+          sb[0] += ddb * wx;
+          sb[1] += ddb * wy;
+        }
       };
       {
         // Fluid neighbours in lane-width blocks (engine/simd.hpp); padding lanes are i itself (r = 0, masked).
@@ -198,7 +204,8 @@ void gradients::run(engine::step_context& ctx) {
       apply(su, gux[i], guy[i]);
       apply(sv, gvx[i], gvy[i]);
       if (surface_) {
-        // ∇̃η = L Σ V_j ((d_j + b_j) − (d_i + b_i)) ∇W, summed as the depth and bed parts (fluid neighbours only).
+        // ∇̃η = L Σ V_j ((d_j + b_j) − (d_i + b_i)) ∇W, summed as the depth and bed parts (fluid and buffer
+        // neighbours, as L).
         const real ss[2] = {sd[0] + sb[0], sd[1] + sb[1]};
         apply(ss, gsx[i], gsy[i]);
         // Too few neighbours to correct (L fell back to I, correction.hpp): no surface gradient can be formed, so

@@ -7,7 +7,10 @@
 ///   with numerics.pressure = "surface_gradient" also φ = η = d + b (b the bed at the fluid particle), the
 ///   surface gradient of the well-balanced pressure term (internal_forces.hpp): zero for a flat surface at any
 ///   particle arrangement, a shoreline or a wall included, since L_i makes the sum exact for linear fields; where
-///   L_i falls back to I (too few neighbours) ∇̃η is the bed gradient (a lone particle's surface follows the bed)
+///   L_i falls back to I (too few neighbours) ∇̃η is the bed gradient (a lone particle's surface follows the bed);
+///   an open-boundary buffer particle o enters with η_o = d_o + b_o, its bed taken on the plane of particle i's
+///   bed, b_o = b_i + ∇b_i · (x_o − x_i) (buffer particles carry no bed of their own; exact on a planar bed, and
+///   second order in r_io on a curved one, where bed_interpolation's ∇b_i is itself a kernel average)
 /// One fused pass over the fluid-fluid list (α, M and the three gradients read the same neighbours).
 ///
 /// Reads:  fluid/position_x, position_y, mass, density, depth, smoothing_length, velocity_x, velocity_y,
@@ -26,8 +29,6 @@
 /// fluid neighbours, so a particle at the inlet has a full support; the code adds them to the gradients
 /// uncorrected and leaves them out of L, which skews L there (scheme.md §10, §21.5).
 
-#include <stdexcept>
-
 #include "engine/system.hpp"
 
 namespace swsph::systems {
@@ -37,12 +38,9 @@ class gradients final : public engine::system {
  public:
   /// `walls`: whether a virtual set exists; `open`: whether an open-boundary buffer set exists; `bed`: bed
   /// particles exist, so the images follow the bed along the wall (reads bed_gradient_*; virtual_images.hpp);
-  /// `surface`: also the surface gradient ∇̃η (numerics.pressure = "surface_gradient"; not with `open`).
+  /// `surface`: also the surface gradient ∇̃η (numerics.pressure = "surface_gradient").
   explicit gradients(bool walls, bool open = false, bool bed = false, bool surface = false)
-      : walls_(walls), open_(open), bed_(bed), surface_(surface) {
-    if (surface && open)
-      throw std::invalid_argument("gradients: the surface gradient is not available with open boundaries");
-  }
+      : walls_(walls), open_(open), bed_(bed), surface_(surface) {}
   std::string name() const override { return "gradients"; }
   engine::phase phase() const override { return engine::phase::gradients; }
   engine::timing_group group() const override { return engine::timing_group::depth; }

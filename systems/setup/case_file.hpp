@@ -18,7 +18,7 @@
 ///                point-implicit in the leap-frog kick, or explicit in the source term as the seed), pressure
 ///                (symmetric | surface_gradient, symmetric: the seed's pair form, or −g(∇̃η − ∇b) from the corrected
 ///                surface gradient where the surface is flatter than surface_gradient_slope (0.01), well balanced
-///                at shorelines; not with open boundaries), fit_tolerance (m, 2 mm
+///                at shorelines; with open boundaries too), fit_tolerance (m, 2 mm
 ///                + 1e-5 of the deepest target: where fit_depth stops), sort_every (20), sort_displacement (0.5), sort_new_fraction
 ///                (0.01: re-sort after a split/exchange that created more than this share of rows; 0 = after
 ///                every structural change), search_skin (1.05),

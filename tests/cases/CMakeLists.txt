@@ -116,6 +116,13 @@ swsph_case_test(channel_uniform_short channel_uniform/case.toml
   ARGS --set time.end=5.0 --set reference.after=1.0 CHECKS
   "depth_max_rel_error<0.02" "discharge_mean_rel_error<0.02" "inlet_min_spacing_ratio>0.5" "inflow_mass>40"
   "outflow_mass>40" "wall_crossings<0.5" "mass_relative_drift<1e-12")
+# The same with the surface-gradient pressure (the buffers' bed on each particle's bed plane, gradients.hpp):
+# at 5 s depth max / mean error 0.022 / 0.015 %, discharge 0.029 % (symmetric: 0.097 / 0.059 / 0.10 %); over
+# the full 60 s 0.025 / 0.0019 / 0.015 % (symmetric 0.25 / 0.15 / 0.062 %).
+swsph_case_test(channel_uniform_surface_gradient_short channel_uniform/case.toml
+  ARGS --set time.end=5.0 --set reference.after=1.0 --set numerics.pressure=surface_gradient CHECKS
+  "depth_max_rel_error<0.0005" "depth_mean_rel_error<0.0003" "discharge_mean_rel_error<0.0006"
+  "wall_crossings<0.5" "mass_relative_drift<1e-12")
 swsph_case_test(channel_uniform channel_uniform/case.toml LABEL validation CHECKS
   "depth_max_rel_error<0.02" "depth_mean_rel_error<0.01" "discharge_mean_rel_error<0.02"
   "inlet_min_spacing_ratio>0.5" "wall_crossings<0.5" "mass_relative_drift<1e-12")

@@ -104,6 +104,9 @@ swsph_same_answer_test(mpi_run_channel_uniform_np2 2 channel_uniform/case.toml -
                        --set time.output_interval=0.25)
 swsph_same_answer_test(mpi_run_channel_uniform_np4 4 channel_uniform/case.toml --set time.end=0.5
                        --set time.output_interval=0.25)
+# The same with the surface-gradient pressure (buffers in the surface gradient on each fluid particle's bed plane).
+swsph_same_answer_test(mpi_run_channel_uniform_surface_gradient_np2 2 channel_uniform/case.toml --set time.end=0.5
+                       --set time.output_interval=0.25 --set numerics.pressure=surface_gradient)
 # The supercritical channel (depth and velocity imposed, a flat bed without bed particles: new fluid takes the
 # bed's values), 0.5 s: about 500 particles through each end.
 swsph_same_answer_test(mpi_run_channel_supercritical_np2 2 channel_supercritical/case.toml --set time.end=0.5

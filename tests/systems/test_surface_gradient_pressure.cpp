@@ -18,6 +18,9 @@
 #include "systems/fluxes/internal_forces.hpp"
 #include "systems/fluxes/stabilisers.hpp"
 #include "systems/gradients/gradients.hpp"
+#include "systems/neighbour_search/neighbour_search.hpp"
+#include "systems/setup/initial_particles.hpp"
+#include "components/neighbours.hpp"
 #include "solver_test_world.hpp"
 
 using namespace swsph;
@@ -314,5 +317,88 @@ TEST_CASE("surface-gradient pressure: the weight follows the steepest surface in
       CHECK(std::abs(blend[1][i] - (w * flat[1][i] + (1 - w) * sym[1][i])) <= rel * scale + tol);
     }
     CHECK(flat_but_blended > 5);
+  }
+}
+
+TEST_CASE("surface-gradient pressure with open-boundary buffer particles: a flat surface over a planar bed at rest") {
+  // The jittered cloud over the plane b = −0.2 + 0.2 x + 0.1 y (∇b exact at every particle), η = 0.4 m, at rest,
+  // next to two layers of inflow buffer particles left of it (x = −Δ/2, −3Δ/2) with the depth of the same flat
+  // surface d_o = 0.4 − b(x_o). The buffer particles carry no bed: gradients takes theirs on each fluid particle's
+  // bed plane. Every particle, those whose support reaches into the buffer included, is balanced, a_int = g∇b to
+  // 1e-9 m/s² [float: 1e-2], ∇̃η = 0 to 1e-9, the same bits under every backend and thread count; the symmetric
+  // form on the same state is not (> 0.1 m/s²). The buffer does enter ∇̃η: with its surface 1 cm higher the
+  // particles of the first column see a slope above 0.02 and those out of its reach none.
+  cloud c = jittered_cloud(7);
+  auto plane = [](double x, double y) { return -0.2 + 0.2 * x + 0.1 * y; };
+  for (std::size_t i = 0; i < c.x.size(); ++i) {
+    c.gbx[i] = real(0.2);
+    c.gby[i] = real(0.1);
+    c.d[i] = static_cast<real>(0.4 - plane(c.x[i], c.y[i]));
+  }
+  const double tol = sizeof(real) == 8 ? 1e-9 : 1e-2;
+  const real g = real(9.81), dx = real(0.05);
+  enum variant { balanced, symmetric, raised };
+  std::vector<real> first;
+  for (auto [backend, threads] : test::all_runs()) {
+    CAPTURE(engine::backend_name(backend));
+    CAPTURE(threads);
+    for (variant v : {balanced, symmetric, raised}) {
+      CAPTURE(static_cast<int>(v));
+      engine::world w;
+      systems::solver_settings st;
+      st.epsilon = real(0.1 * 0.066);
+      auto& f = put(w, c, st, [](real, real) { return 0.4; });
+      auto& b = w.add_set(std::string(sets::open_boundary));
+      systems::add_open_boundary_columns(b);
+      b.append(40);
+      auto bx = b.get<position_x>(), by = b.get<position_y>(), bm = b.get<mass>(), bd = b.get<depth>();
+      auto bh = b.get<smoothing_length>(), brho = b.get<density>();
+      for (int k = 0; k < 40; ++k) {
+        bx[k] = -dx * (static_cast<real>(k % 2) + real(0.5));
+        by[k] = dx * (static_cast<real>(k / 2) + real(0.5));
+        bd[k] = static_cast<real>(0.4 + (v == raised ? 0.01 : 0.0) - plane(bx[k], by[k]));
+        brho[k] = st.water_density * bd[k];
+        bm[k] = brho[k] * dx * dx;
+        bh[k] = real(1.2) * dx;
+      }
+      engine::pipeline p;
+      p.emplace<systems::neighbour_search>("fluid", systems::neighbour_search::standard_targets(false, true, false),
+                                           st.support, st.search_skin, 0, false);
+      p.emplace<systems::gradients>(false, true, false, true);
+      test::run_pipeline(w, p, backend, threads);
+      engine::pipeline q;
+      q.emplace<systems::internal_forces>(false, std::nullopt, true, false, v != symmetric);
+      test::run_pipeline(w, q, backend, threads);
+      auto ax = f.get<accel_x>(), ay = f.get<accel_y>();
+      auto gsx = f.get<grad_surface_x>(), gsy = f.get<grad_surface_y>();
+      const auto& fo = w.get<engine::neighbour_list>(neighbours::fluid_open_boundary);
+      double worst = 0, worst_grad = 0, near_min = 1e30, far_max = 0;
+      std::size_t touching = 0;
+      for (std::size_t i = 0; i < c.x.size(); ++i) {
+        worst = std::max(worst, std::hypot(double(ax[i]) - g * c.gbx[i], double(ay[i]) - g * c.gby[i]));
+        const double slope = std::hypot(double(gsx[i]), double(gsy[i]));
+        worst_grad = std::max(worst_grad, slope);
+        if (fo.of(i).empty()) {
+          // Beyond the buffer's reach and that of every particle that sees it.
+          if (c.x[i] > 8 * dx) far_max = std::max(far_max, slope);
+          continue;
+        }
+        ++touching;
+        if (c.x[i] < dx) near_min = std::min(near_min, slope);  // the first column
+      }
+      CHECK(touching >= 20);  // the first column of the cloud sees the buffer
+      if (v == balanced) {
+        CHECK(worst <= tol);
+        CHECK(worst_grad <= tol);
+        if (first.empty()) first.assign(ax.begin(), ax.end());
+        CHECK(std::equal(first.begin(), first.end(), ax.begin()));
+        MESSAGE("with buffers: max |a_int - g grad b| " << worst << ", max |grad eta| " << worst_grad);
+      } else if (v == symmetric) {
+        CHECK(worst > 0.1);  // the symmetric form is not balanced at this cloud's free edges
+      } else {
+        CHECK(near_min > 0.02);
+        CHECK(far_max <= tol);
+      }
+    }
   }
 }

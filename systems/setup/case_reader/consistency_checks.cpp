@@ -28,9 +28,6 @@ void check_consistency(const std::string& path, const case_config& c) {
   if (!c.output.gauge_columns.empty() && c.gauges.empty())
     throw input_error(path + ": key 'output.gauge_columns': expected [[gauge]] tables to sample the columns at");
   // Consistency checks across tables.
-  if (c.pressure == "surface_gradient" && !c.open_boundaries.empty())
-    throw input_error(path + ": key 'numerics.pressure': \"surface_gradient\" is not available with [[open_boundary]] "
-                      "(the buffer particles carry no bed elevation for the surface gradient); use \"symmetric\"");
   const double ex = 1e-9 * std::max({1.0, std::abs(c.x_max - c.x_min), std::abs(c.y_max - c.y_min)});
   auto inside = [&](double x, double y) {
     return x >= c.x_min - ex && x <= c.x_max + ex && (!two_d || (y >= c.y_min - ex && y <= c.y_max + ex));

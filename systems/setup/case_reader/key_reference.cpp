@@ -60,7 +60,7 @@ constexpr std::array keys{
   key_entry{"numerics", "h_over_dx", "number, 1.2", "c_h: initial smoothing length over spacing"},
   key_entry{"numerics", "friction_min_depth", "m, 1e-3", "depth floor of the Manning friction term"},
   key_entry{"numerics", "friction", "implicit | explicit, implicit", "Manning friction point-implicit in the kick, or explicit (seed)"},
-  key_entry{"numerics", "pressure", "symmetric | surface_gradient, symmetric", "pressure term: the seed's symmetric pair form, or −g(∇̃η − ∇b) from the corrected surface gradient (well balanced at shorelines; not with open boundaries)"},
+  key_entry{"numerics", "pressure", "symmetric | surface_gradient, symmetric", "pressure term: the seed's symmetric pair form, or −g(∇̃η − ∇b) from the corrected surface gradient (well balanced at shorelines)"},
   key_entry{"numerics", "surface_gradient_slope", "number > 0, 0.01", "surface_gradient: s0 of the weight 1/(1 + (|grad eta|/s0)^2) of the balanced pressure (the symmetric one where the surface is steeper)"},
   key_entry{"numerics", "fit_tolerance", "m > 0, 2 mm + 1e-5 of the deepest target", "fit_depth: the masses are refitted until the SPH depth is within this of the target"},
   key_entry{"numerics", "sort_every", "integer, 20", "re-sort the particles by cell every N steps"},
