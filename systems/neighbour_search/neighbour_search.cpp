@@ -56,6 +56,36 @@ void advise_huge_pages(const void* p, std::size_t bytes) {
 #endif
 }
 
+/// Appending a vector's hits without a branch per hit: the 8 candidates' rows as one vector (GCC's vector
+/// extensions: a compiler feature, no intrinsics), permuted so that the hit lanes come first, in lane order
+/// (`pack_order`: entry m holds the lanes of mask m's set bits, lowest first), stored whole at the list's end,
+/// and the count advanced by the hits: the same entries in the same order as appending them one by one. The
+/// loop over the set bits it replaces took a mispredicted branch at its exit nearly every vector.
+using rows8 = std::uint32_t __attribute__((vector_size(32)));
+struct pack_order_table {
+  alignas(32) std::uint32_t lane[256][8];
+  constexpr pack_order_table() : lane{} {
+    for (unsigned m = 0; m < 256; ++m) {
+      unsigned p = 0;
+      for (unsigned l = 0; l < 8; ++l)
+        if ((m >> l) & 1u) lane[m][p++] = l;
+    }
+  }
+};
+constexpr pack_order_table pack_order{};
+
+/// Appends the rows of the candidates k .. k + 8 whose bit is set in `bits` to out[count ..] (writing 8 entries
+/// there: out needs count + 8 of room); returns the new count.
+inline std::uint32_t append_hits8(const std::uint32_t* rows, std::uint32_t bits, std::uint32_t* out,
+                                  std::uint32_t count) {
+  rows8 r, perm;
+  std::memcpy(&r, rows, sizeof r);
+  std::memcpy(&perm, pack_order.lane[bits], sizeof perm);
+  const rows8 packed = __builtin_shuffle(r, perm);
+  std::memcpy(out + count, &packed, sizeof packed);
+  return count + static_cast<std::uint32_t>(std::popcount(bits));
+}
+
 real max_of(engine::parallel& par, std::span<const real> v) {
   return engine::parallel_reduce(
       par, v.size(), real(0), [&](std::size_t i) { return v[i]; }, [](real a, real b) { return std::max(a, b); });
@@ -210,6 +240,7 @@ void neighbour_builder::build(engine::parallel& par, const point_cloud& src, con
     lay_out();
   }
   const auto order = grid_.order();
+  const std::size_t nt = order.size();
   const auto start = grid_.cell_start();
   const long ny = grid_.ny();
   out.offset.resize(n + 1);
@@ -239,7 +270,8 @@ void neighbour_builder::build(engine::parallel& par, const point_cloud& src, con
         for (long row = ya; !order.empty() && xa <= xb && row <= yb; ++row) {
           const std::uint32_t kb = start[static_cast<std::size_t>(row * nx + xa)];
           const std::uint32_t ke = start[static_cast<std::size_t>(row * nx + xb + 1)];
-          if (buf.size() < count + (ke - kb)) buf.resize(std::max<std::size_t>(2 * buf.size(), count + (ke - kb) + 256));
+          // (room for a whole vector of 8 beyond the hits: append_hits8 writes 8 entries)
+          if (buf.size() < count + (ke - kb) + 8) buf.resize(std::max<std::size_t>(2 * buf.size(), count + (ke - kb) + 256));
           for (std::uint32_t k = kb; k < ke; k += static_cast<std::uint32_t>(engine::lanes)) {
             vreal gx, gy;
             gx.copy_from(gx_.data() + k, engine::stdx::element_aligned);
@@ -257,6 +289,17 @@ void neighbour_builder::build(engine::parallel& par, const point_cloud& src, con
             if (ke - k < engine::lanes) bits &= (std::uint32_t(1) << (ke - k)) - 1;
             // The source itself has r² = 0 exactly, so only a vector with a zero r² (the source's own, or a
             // coincident particle: one vector per source) needs the test against i on every hit.
+            if constexpr (engine::lanes == 8) {
+              if (k + 8 <= nt) {  // (the rows of 8 candidates are read whole: not past the order's end)
+                if (same_set && engine::stdx::any_of(r2 == 0))
+                  for (std::uint32_t z = bits & engine::lane_bits(r2 == 0); z; z &= z - 1) {
+                    const auto l = static_cast<std::uint32_t>(std::countr_zero(z));
+                    if (order[k + l] == i) bits &= ~(std::uint32_t(1) << l);
+                  }
+                count = append_hits8(order.data() + k, bits, buf.data(), count);
+                continue;
+              }
+            }
             if (same_set && engine::stdx::any_of(r2 == 0)) {
               for (; bits; bits &= bits - 1) {
                 const std::uint32_t j = order[k + static_cast<std::uint32_t>(std::countr_zero(bits))];
