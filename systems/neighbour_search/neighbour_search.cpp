@@ -19,6 +19,7 @@
 #include "engine/simd.hpp"
 #include "engine/step_context.hpp"
 #include "systems/depth_newton/depth_predictor.hpp"
+#include "systems/neighbour_search/append_hits.hpp"
 
 namespace swsph::systems {
 
@@ -54,36 +55,6 @@ void advise_huge_pages(const void* p, std::size_t bytes) {
 #else
   (void)p, (void)bytes;
 #endif
-}
-
-/// Appending a vector's hits without a branch per hit: the 8 candidates' rows as one vector (GCC's vector
-/// extensions: a compiler feature, no intrinsics), permuted so that the hit lanes come first, in lane order
-/// (`pack_order`: entry m holds the lanes of mask m's set bits, lowest first), stored whole at the list's end,
-/// and the count advanced by the hits: the same entries in the same order as appending them one by one. The
-/// loop over the set bits it replaces took a mispredicted branch at its exit nearly every vector.
-using rows8 = std::uint32_t __attribute__((vector_size(32)));
-struct pack_order_table {
-  alignas(32) std::uint32_t lane[256][8];
-  constexpr pack_order_table() : lane{} {
-    for (unsigned m = 0; m < 256; ++m) {
-      unsigned p = 0;
-      for (unsigned l = 0; l < 8; ++l)
-        if ((m >> l) & 1u) lane[m][p++] = l;
-    }
-  }
-};
-constexpr pack_order_table pack_order{};
-
-/// Appends the rows of the candidates k .. k + 8 whose bit is set in `bits` to out[count ..] (writing 8 entries
-/// there: out needs count + 8 of room); returns the new count.
-inline std::uint32_t append_hits8(const std::uint32_t* rows, std::uint32_t bits, std::uint32_t* out,
-                                  std::uint32_t count) {
-  rows8 r, perm;
-  std::memcpy(&r, rows, sizeof r);
-  std::memcpy(&perm, pack_order.lane[bits], sizeof perm);
-  const rows8 packed = __builtin_shuffle(r, perm);
-  std::memcpy(out + count, &packed, sizeof packed);
-  return count + static_cast<std::uint32_t>(std::popcount(bits));
 }
 
 real max_of(engine::parallel& par, std::span<const real> v) {

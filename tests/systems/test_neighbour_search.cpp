@@ -18,6 +18,7 @@
 #include "engine/scheduler.hpp"
 #include "components/shallow_water.hpp"
 #include "systems/depth_newton/depth_predictor.hpp"
+#include "systems/neighbour_search/append_hits.hpp"
 #include "systems/neighbour_search/neighbour_search.hpp"
 #include "test_support.hpp"
 
@@ -312,4 +313,24 @@ TEST_CASE("one builder reused while the lists grow and shrink gives the lists of
     CHECK(nl.index == ref.index);
     CHECK(listed(nl) == brute(c, c, search_criterion::symmetric, real(2), true));
   }
+}
+
+TEST_CASE("append_hits8 appends the hit lanes' rows in lane order, for every mask") {
+  // The list fill's branch-free append (append_hits.hpp) against appending the set bits one by one: every
+  // one of the 256 masks, after lists of every length mod 8, with the count advanced by the hits alone.
+  std::mt19937 rng(7);
+  for (std::uint32_t m = 0; m < 256; ++m)
+    for (std::uint32_t before = 0; before < 9; ++before) {
+      CAPTURE(m);
+      CAPTURE(before);
+      std::uint32_t rows[8];
+      for (auto& r : rows) r = static_cast<std::uint32_t>(rng());
+      std::vector<std::uint32_t> got(before + 8, 0xdeadbeef), want(before, 0xdeadbeef);
+      for (std::uint32_t k = 0; k < before; ++k) got[k] = want[k] = k;
+      for (std::uint32_t l = 0; l < 8; ++l)
+        if ((m >> l) & 1u) want.push_back(rows[l]);
+      const std::uint32_t count = systems::append_hits8(rows, m, got.data(), before);
+      REQUIRE(count == want.size());
+      CHECK(std::equal(want.begin(), want.end(), got.begin()));
+    }
 }
