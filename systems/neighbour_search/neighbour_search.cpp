@@ -19,6 +19,7 @@
 #include "engine/simd.hpp"
 #include "engine/step_context.hpp"
 #include "systems/depth_newton/depth_predictor.hpp"
+#include "systems/neighbour_search/append_hits.hpp"
 
 namespace swsph::systems {
 
@@ -210,6 +211,7 @@ void neighbour_builder::build(engine::parallel& par, const point_cloud& src, con
     lay_out();
   }
   const auto order = grid_.order();
+  const std::size_t nt = order.size();
   const auto start = grid_.cell_start();
   const long ny = grid_.ny();
   out.offset.resize(n + 1);
@@ -239,7 +241,8 @@ void neighbour_builder::build(engine::parallel& par, const point_cloud& src, con
         for (long row = ya; !order.empty() && xa <= xb && row <= yb; ++row) {
           const std::uint32_t kb = start[static_cast<std::size_t>(row * nx + xa)];
           const std::uint32_t ke = start[static_cast<std::size_t>(row * nx + xb + 1)];
-          if (buf.size() < count + (ke - kb)) buf.resize(std::max<std::size_t>(2 * buf.size(), count + (ke - kb) + 256));
+          // (room for a whole vector of 8 beyond the hits: append_hits8 writes 8 entries)
+          if (buf.size() < count + (ke - kb) + 8) buf.resize(std::max<std::size_t>(2 * buf.size(), count + (ke - kb) + 256));
           for (std::uint32_t k = kb; k < ke; k += static_cast<std::uint32_t>(engine::lanes)) {
             vreal gx, gy;
             gx.copy_from(gx_.data() + k, engine::stdx::element_aligned);
@@ -257,6 +260,17 @@ void neighbour_builder::build(engine::parallel& par, const point_cloud& src, con
             if (ke - k < engine::lanes) bits &= (std::uint32_t(1) << (ke - k)) - 1;
             // The source itself has r² = 0 exactly, so only a vector with a zero r² (the source's own, or a
             // coincident particle: one vector per source) needs the test against i on every hit.
+            if constexpr (engine::lanes == 8) {
+              if (k + 8 <= nt) {  // (the rows of 8 candidates are read whole: not past the order's end)
+                if (same_set && engine::stdx::any_of(r2 == 0))
+                  for (std::uint32_t z = bits & engine::lane_bits(r2 == 0); z; z &= z - 1) {
+                    const auto l = static_cast<std::uint32_t>(std::countr_zero(z));
+                    if (order[k + l] == i) bits &= ~(std::uint32_t(1) << l);
+                  }
+                count = append_hits8(order.data() + k, bits, buf.data(), count);
+                continue;
+              }
+            }
             if (same_set && engine::stdx::any_of(r2 == 0)) {
               for (; bits; bits &= bits - 1) {
                 const std::uint32_t j = order[k + static_cast<std::uint32_t>(std::countr_zero(bits))];
