@@ -78,7 +78,8 @@ void force_loop(engine::parallel& par, const fluid_view& f, const engine::neighb
   const Stab stab;
   const int dim = st.dim;
   const real kappa = Kernel::support;
-  const flux_constants k{st.gravity, st.water_density, st.epsilon * st.epsilon, st.viscosity_alpha};
+  const flux_constants k{st.gravity, st.water_density, st.epsilon * st.epsilon, st.viscosity_alpha,
+                         st.riemann_pair_weight};
   const real image_factor = 2 * st.h_over_dx;
   const real kappa2 = kappa * kappa;
   const std::uint32_t* index = ff.index.data();
@@ -144,10 +145,15 @@ void force_loop(engine::parallel& par, const fluid_view& f, const engine::neighb
       stdx::where(pair, vax) -= coef * s.ex;
       stdx::where(pair, vay) -= coef * s.ey;
       if constexpr (Split) {
+        // The part the balanced form replaces: the whole pair term less its dissipation with the two halves'
+        // coefficients' geometric mean, (c − c⁰)_g = sign · √((c_i − c⁰_i)(c_j − c⁰_j)) for both (header).
         const auto c0 = stab(at_rest(s), k);
-        const vreal coef0 = mj * (c0.ci * dwi + c0.cj * dwj);
-        stdx::where(pair, vsx) -= coef0 * s.ex;
-        stdx::where(pair, vsy) -= coef0 * s.ey;
+        const vreal qi = c.ci - c0.ci, qj = c.cj - c0.cj, qq = qi * qj;
+        const vreal g = select(qq > vreal(0), sqrt(select(qq > vreal(0), qq, vreal(1))), vreal(0));
+        const vreal q = select(qi < vreal(0), -g, g);
+        const vreal coef_r = coef - mj * q * (dwi + dwj);
+        stdx::where(pair, vsx) -= coef_r * s.ex;
+        stdx::where(pair, vsy) -= coef_r * s.ey;
       }
       stdx::where(pair, vD) += mj / rho_j * ((ui - uj) * s.ex + (vi - vj) * s.ey) * dwi;
     }
@@ -276,7 +282,7 @@ void internal_forces::run(engine::step_context& ctx) {
   const stabiliser_kind stabiliser = choice_ ? choice_->stabiliser : st.stabiliser;
   // Nothing reads the reconstruction without a stabiliser, so MUSCL is skipped there.
   const bool muscl = (choice_ ? choice_->muscl : st.muscl) && stabiliser != stabiliser_kind::none;
-  // With the surface-gradient pressure the loop also sums the pressure part alone (slots 2-3, owned rows).
+  // With the surface-gradient pressure the loop also sums A − D, the part the balanced form replaces (slots 2-3, owned rows).
   engine::scratch_vector<real> sx_buf(&pool, 2), sy_buf(&pool, 3);
   if (surface_) {
     sx_buf.v.resize(owned);
@@ -306,7 +312,7 @@ void internal_forces::run(engine::step_context& ctx) {
     }
   });
   if (surface_) {
-    // a_int −= w (a_p,sym − a_p,η): the symmetric pressure part replaced by −g(∇̃η − ∇b) with the weight
+    // a_int −= w (A − D + g(∇̃η − ∇b)): the symmetric pair terms less their dissipation replaced by −g(∇̃η − ∇b), weight
     // w = 1/(1 + (S/s0)²), S the steepest |∇̃η| over the particle and its support (header).
     auto gsx = ctx.read<grad_surface_x>("fluid");
     auto gsy = ctx.read<grad_surface_y>("fluid");

@@ -12,10 +12,16 @@
 /// momentum is conserved pairwise (to round-off) without atomics.
 ///
 /// Surface-gradient pressure (`numerics.pressure = "surface_gradient"`; issue 14, still water on a sloping shore):
-///   a_int,i = A_i − w_i (A⁰_i + g (∇̃η_i − ∇b_i)),   w_i = 1/(1 + (S_i/s0)²),
+///   a_int,i = (1 − w_i) A_i + w_i (D_i − g (∇̃η_i − ∇b_i)),   w_i = 1/(1 + (S_i/s0)²),
 ///   S_i = max(|∇̃η_i|, max_j |∇̃η_j|) over the j with r_ij < κ max(h_i, h_j)
-/// with A_i the sums above and A⁰_i the same sums with every pair's coefficients at rest (both velocities 0: the
-/// pressure part alone; A − A⁰ is the stabiliser's dissipation, Π/2 or the velocity part of the Riemann p*),
+/// with A_i the sums above and D_i the stabiliser's dissipation: each fluid pair's coefficients less their value
+/// at rest (both velocities 0), q_i = P̃_i − P̃⁰_i and q_j = P̃_j − P̃⁰_j (Π/2 for Lax-Friedrichs, the velocity part
+/// of p* for Riemann), taken on both halves as their geometric mean sign(q_i)√(q_i q_j) (mirror images and
+/// buffers: q_i, q_j as they are). For Lax-Friedrichs and artificial viscosity q_i = q_j already; for the Riemann
+/// solver with the seed's weight q_i = (p* − p*⁰)/(Ω_iρ_i²), which on a detached film particle (d ~ 1e-4 m next to
+/// 0.3 m) is a stiff velocity coupling that the explicit step cannot hold: its sign flipped every step and grew
+/// until it flung the particle out of Thacker's basin at 50 m (1-2 particles, exit 4); the geometric mean scales it
+/// by 1/(ρ_iρ_j) (with numerics.riemann_weight = "pair" the Riemann halves are equal anyway),
 /// ∇̃η_i the corrected surface gradient of the gradients system (L_i Σ_j V_j (η_j − η_i) ∇_iW, exact for a linear
 /// η), ∇b_i the bed gradient that bed_sources uses, and s0 = `numerics.surface_gradient_slope` (0.01). Where the
 /// surface is flat (w = 1) the pressure is −g(∇̃η − ∇b): at rest a_int = g∇b exactly, so bed_sources gives a = 0 at
@@ -33,7 +39,7 @@
 /// The price where w > 0: the pressure force is not antisymmetric pairwise (momentum conserved only to the
 /// truncation error), and the wall images enter there only through their dissipation and the depth (a particle
 /// pressed to a wall sees its summed depth rise above its neighbours'). Buffer particles of open boundaries enter the
-/// pressure part A⁰ like images (their one-way pair at rest) and ∇̃η with the bed on particle i's plane
+/// balanced form like images (their dissipation as it is) and ∇̃η with the bed on particle i's plane
 /// (gradients.hpp); the weight's S_i takes fluid neighbours only. Cost:
 /// each pair's stabiliser is evaluated twice (with and without the velocities): internal_forces about 22 % slower
 /// on DBDB 0.015 m (README, Still water on a shore).
@@ -46,7 +52,7 @@
 ///         solver/settings; with the surface-gradient pressure grad_surface_x, _y, bed_gradient_x, _y.
 /// Writes: fluid/accel_x, accel_y (a_int; bed_sources turns them into the total in place), continuity_rate;
 ///         the work-array pool engine/scratch (the per-particle c + |u| and 1/(Ω ρ²) of the step, real slots
-///         0-1, and A⁰ with the surface-gradient pressure, slots 2-3; not held between steps).
+///         0-1, and A − D with the surface-gradient pressure, slots 2-3; not held between steps).
 /// Phase:  fluxes.   Timing group: A(t).
 /// Choices (scheme.md §11.4, §11.6, §21.4): the image term is the full symmetric pair term for every
 /// stabiliser (the Riemann build of the code uses half of it, which leaves 51 % of the first-row pressure

@@ -38,6 +38,7 @@ struct flux_constants {
   real rho_w;     ///< water density
   real eps2;      ///< ε² = (0.1 h0_max)²
   real av_alpha;  ///< Monaghan α_Π
+  bool pair_weight = false;  ///< two-shocks Riemann: p* over the pair's densities on both halves (riemann_weight)
 };
 
 /// Coefficients (P̃_i, P̃_j) of one pair (or one lane-width block of pairs).
@@ -51,6 +52,14 @@ using pair_coefficients = pair_coefficients_t<real>;
 /// Two-shocks Riemann solver (Toro; seed eq. 8; scheme.md §11.3). Replaces both pressures by p* and carries
 /// no Π. Choices: one g for everything (the code uses 9.806 and ρ_w g = 9806 inside the solver, §21.2);
 /// a vacuum state (½(c_L + c_R) + ¼(v_L − v_R) ≤ 0) gives p* = 0 instead of a division by zero.
+/// The density weight (numerics.riemann_weight): "particle", the seed's (Vacondio et al. 2012), puts p* on each
+/// half over that particle's own density, P̃_i = p*/(Ω_iρ_i²), P̃_j = p*/(Ω_jρ_j²); "pair" puts it on both halves
+/// over the pair's, P̃_i = P̃_j = p*/(ρ_iρ_j√(Ω_iΩ_j)), the geometric mean of the two, as the density-symmetric
+/// momentum equation (P_i + P_j)/(ρ_iρ_j) of Monaghan (1992, Annu. Rev. Astron. Astrophys. 30, 543)
+/// does for the pressures. The two agree for ρ_i = ρ_j. They differ where a thin particle meets deep water: p*
+/// is of the order of the pair's mean pressure, so the "particle" weight pushes the thin one by (d*/d_i)² times its
+/// own pressure gradient (a wet/dry front runs ahead of its water, a detached film particle of 1e-4 m next to 0.3 m
+/// is kicked to 100 m/s), the "pair" weight by d*²/(d_i d_j). Momentum stays pairwise exact either way.
 struct riemann_two_shocks {
   static constexpr const char* name = "riemann";
   /// p* = ½ ρ_w g d*² for the pair's reconstructed states.
@@ -77,6 +86,11 @@ struct riemann_two_shocks {
   SWSPH_SIMD_INLINE pair_coefficients_t<T> operator()(const pair_state_t<T>& s, const flux_constants& k) const {
     const T vl = s.ulx * s.ex + s.uly * s.ey, vr = s.urx * s.ex + s.ury * s.ey;
     const T ps = star_pressure(s.dl, s.dr, vl, vr, k);
+    if (k.pair_weight) {
+      using std::sqrt;
+      const T pg = ps * sqrt(s.p_i * s.p_j);  // p*/(ρ_iρ_j√(Ω_iΩ_j)) on both halves
+      return {pg, pg};
+    }
     return {ps * s.p_i, ps * s.p_j};
   }
 };

@@ -12,6 +12,7 @@
 ///   [physics]    gravity (9.81), water_density (1000)
 ///   [numerics]   kernel (cubic_spline | quadratic | quartic_spline | quintic_spline | gaussian | super_gaussian
 ///                | bell), stabiliser (riemann | lax_friedrichs | artificial_viscosity), muscl (bool, true),
+///                riemann_weight (particle | pair, pair: p* over each particle's own ρ² or the pair's ρ_iρ_j),
 ///                viscosity_alpha (2.0), cfl (0.4), dt_max (s, 10), fixed_step (bool, false),
 ///                newton_tolerance (1e-3), newton_max_iterations (50), newton_every (1), h_over_dx (1.2),
 ///                friction_min_depth (m, 1e-3), friction (implicit | explicit, implicit: Manning friction
@@ -22,11 +23,12 @@
 ///                + 1e-5 of the deepest target: where fit_depth stops), sort_every (20), sort_displacement (0.5), sort_new_fraction
 ///                (0.01: re-sort after a split/exchange that created more than this share of rows; 0 = after
 ///                every structural change), search_skin (1.05),
-///                h_cap_factor (4 without min_depth, else none: h <= h_cap_factor·h0, a depth floor of about
-///                0.3 d0/h_cap_factor^d_m), min_depth (m, none: h follows the density law down to this depth,
+///                min_depth (m, 1e-3: h follows the density law down to this depth,
 ///                h <= h0·max(1, (d0/min_depth)^{1/d_m}); systems/depth_newton/smoothing_length_cap.hpp),
-///                h_growth_limit (2 with min_depth, else none: h at most this times the larger of its
-///                starting and predicted values, per step)
+///                h_cap_factor (none: h <= h_cap_factor·h0, a depth floor of about 0.3 d0/h_cap_factor^d_m; given
+///                without min_depth it is the only bound, the seed's, and min_depth is off),
+///                h_growth_limit (2 with min_depth, none with h_cap_factor alone: h at most this times the larger
+///                of its starting and predicted values, per step)
 ///   [bed]        profile = flat | plane | blocks | cosine_hump | paraboloid | file | raster; spacing (m); h_over_dx (c_b, 1.2);
 ///                manning (0); x, y = extent (default: the domain plus two spacings); particles (flat only,
 ///                default false: a flat bed is applied exactly without bed particles; true generates them as
@@ -363,6 +365,7 @@ struct case_config {
   std::string kernel = "cubic_spline";  ///< kernel name
   std::string stabiliser = "riemann";   ///< stabiliser name
   bool muscl = true;                    ///< MUSCL reconstruction
+  std::string riemann_weight = "pair";  ///< the Riemann pressure's density weight: particle | pair
   double viscosity_alpha = 2.0;         ///< Monaghan α
   double cfl = 0.4;                     ///< Courant number
   double dt_max = 10;                   ///< maximum / fixed step
@@ -381,9 +384,9 @@ struct case_config {
   double sort_new_fraction = 0.01;      ///< or after a structural change that created this share of rows
   double search_skin = 1.05;            ///< neighbour-list skin
   bool canonical_order = false;         ///< neighbours summed in id order (forced on over several ranks)
-  double min_depth = 0;                 ///< h <= h0·max(1, (d0/min_depth)^{1/d_m}) (the law down to it; 0: off)
-  double h_cap_factor = 4;              ///< h <= h_cap_factor·h0 (0: none; the default only without min_depth)
-  double h_growth_limit = 0;            ///< per step h <= h_growth_limit·max(starting h, predicted h) (0: none)
+  double min_depth = 1e-3;              ///< h <= h0·max(1, (d0/min_depth)^{1/d_m}) (the law down to it; 0: off)
+  double h_cap_factor = 0;              ///< h <= h_cap_factor·h0 (0: none; given alone, min_depth is off)
+  double h_growth_limit = 2;            ///< per step h <= h_growth_limit·max(starting h, predicted h) (0: none)
   std::optional<bed_config> bed;        ///< bed particles (none: flat frictionless bed at 0)
   std::vector<manning_zone> manning_zones;  ///< [[manning]] polygons, in file order (a later one wins)
   std::vector<vector_source> vector_files;  ///< the vector files read (CRS checks)

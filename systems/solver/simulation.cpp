@@ -156,6 +156,7 @@ solver_settings settings_from_case(const case_config& c) {
   s.water_density = static_cast<real>(c.water_density);
   s.stabiliser = stabiliser_from_name(c.stabiliser);
   s.muscl = c.muscl;
+  s.riemann_pair_weight = c.riemann_weight == "pair";
   s.viscosity_alpha = static_cast<real>(c.viscosity_alpha);
   s.newton_tolerance = static_cast<real>(c.newton_tolerance);
   s.newton_max_iterations = c.newton_max_iterations;

@@ -33,6 +33,10 @@ struct solver_settings {
   real water_density = 1000;                    ///< ρw [kg/m³]
   stabiliser_kind stabiliser = stabiliser_kind::riemann;  ///< §11
   bool muscl = true;                            ///< MUSCL reconstruction with minmod (§10)
+  /// The two-shocks Riemann pressure on both halves of a pair with the pair's densities, p*/(ρ_iρ_j√(Ω_iΩ_j))
+  /// (numerics.riemann_weight = "pair"), instead of each half with its own, p*/(Ω_iρ_i²) and p*/(Ω_jρ_j²)
+  /// ("particle", the seed's; fluxes/stabilisers.hpp).
+  bool riemann_pair_weight = false;
   real viscosity_alpha = 2;                     ///< Monaghan α_Π (§11.2)
   real newton_tolerance = real(1e-3);           ///< relative density residual (§9.2)
   int newton_max_iterations = 50;               ///< k_max (at most k_max + 1 updates)

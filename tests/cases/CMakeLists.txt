@@ -27,31 +27,35 @@ swsph_case_test(dam_break_1d_dry dam_break_1d_dry/case.toml CHECKS
   "depth_mean_relative_error<0.0092" "speed_mean_relative_error<0.0586"
   "depth_mean_absolute_error<0.06" "speed_mean_absolute_error<0.07" "mass_relative_drift<1e-12")
 # The front against Ritter's particle paths (the front particle against the exact path of the water it carries,
-# systems/analytic/dam_break_solutions.hpp ritter_trajectory): within 2 spacings at 10-50 s with h <= 4 h0. The case's
-# own h_cap_factor = 8 gives the better depth and speed inside the window above but lets the front particle run up
-# to 5 spacings ahead of its path by 50 s (its summed depth is held at the floor m W(0, 8 h0)).
-swsph_case_test(dam_break_1d_dry_front dam_break_1d_dry/case.toml ARGS --set numerics.h_cap_factor=4 CHECKS
+# systems/analytic/dam_break_solutions.hpp ritter_trajectory): within 2 spacings at 10-50 s, with no depth floor
+# (the default min_depth = 1 mm) and the Riemann pressure over the pair's densities (the default riemann_weight =
+# "pair"): -0.20 / -0.43 / -0.61 / -0.75 / -0.88 spacings, every particle within 0.88. With the seed's weight
+# ("particle") the front pair's p* over the thin particle's own density pushes it ahead: +6.65 at 50 s (the
+# case README).
+swsph_case_test(dam_break_1d_dry_front dam_break_1d_dry/case.toml CHECKS
   "front_position_error_dx_t10<2" "front_position_error_dx_t10>-2" "front_position_error_dx_t20<2"
   "front_position_error_dx_t20>-2" "front_position_error_dx_t30<2" "front_position_error_dx_t30>-2"
   "front_position_error_dx_t40<2" "front_position_error_dx_t40>-2" "front_position_error_dx<2"
-  "front_position_error_dx>-2" "position_mean_absolute_error_dx<0.5" "mass_relative_drift<1e-12")
-# A 1-D reservoir draining over a hump (cases/hump_drain): with the default h <= 4 h0 the crest holds at least
-# 0.35 m of the 3 m reservoir while wet and the reservoir stops 0.15 m above the crest (the depth floor); with
-# the minimum-depth cap (min_depth = 0.001) the crest depth falls to 0.052 m (1.7 % of d0) and the reservoir to
-# the crest (it ends 0.11 m below it: the shoreline particle at the crest is not at rest, see the case README).
+  "front_position_error_dx>-2" "position_max_error_dx<1.5" "position_mean_absolute_error_dx<0.5"
+  "mass_relative_drift<1e-12")
+# A 1-D reservoir draining over a hump (cases/hump_drain): with the default min_depth = 1 mm the crest depth falls to
+# 0.068 m (2.3 % of d0) and the reservoir to 0.035 m above the crest (with the seed's Riemann weight 0.052 m, and
+# the reservoir 0.11 m below the crest: its shoreline particle at the crest was not at rest); with the seed's fixed
+# cap h <= 4 h0 (h_cap_factor = 4 alone) the crest holds at least 0.35 m of the 3 m reservoir while wet and the
+# reservoir stops 0.18 m above the crest (the depth floor).
 # One thread: 401 particles in 1-D, about 15 s (two threads on two loaded cores took 3 min).
 # The crest's series against the quasi-steady weir law (reference weir_drain, from 50 s on): mean absolute error
-# 0.022 m at 0.1 m spacing, falling with the spacing (0.013 at 0.05, 0.0073 at 0.025, the validation run below,
-# whose crest falls to 0.026 m = 0.0086 d0: below the issue's 0.01 d0; 0.018 m at 0.0125, not in ctest).
-swsph_case_test(hump_drain_min_depth hump_drain/case.toml ARGS --threads 1 --set numerics.min_depth=0.001 CHECKS
-  "crest_min_wet_depth_m<0.06" "reservoir_final_surface_m<2.05" "reservoir_final_surface_m>1.8"
-  "weir_crest_depth_mean_absolute_error_m<0.045" "weir_crest_depth_final_m>0.011" "weir_crest_depth_final_m<0.013"
+# 0.021 m at 0.1 m spacing, falling with the spacing (0.0081 at 0.025, the validation run below, whose crest falls
+# to 0.026 m = 0.0088 d0: below the issue's 0.01 d0).
+swsph_case_test(hump_drain_min_depth hump_drain/case.toml ARGS --threads 1 CHECKS
+  "crest_min_wet_depth_m<0.075" "reservoir_final_surface_m<2.05" "reservoir_final_surface_m>1.95"
+  "weir_crest_depth_mean_absolute_error_m<0.03" "weir_crest_depth_final_m>0.011" "weir_crest_depth_final_m<0.013"
   "wall_crossings<0.5" "mass_relative_drift<1e-12")
 swsph_case_test(hump_drain_min_depth_dx0.025 hump_drain/case.toml LABEL validation ARGS --threads 1
-  --set numerics.min_depth=0.001 --set fluid[0].spacing=0.025 --set bed.spacing=0.025 CHECKS
+  --set fluid[0].spacing=0.025 --set bed.spacing=0.025 CHECKS
   "crest_min_wet_depth_m<0.03" "weir_crest_depth_mean_absolute_error_m<0.01" "reservoir_final_surface_m>1.95"
   "reservoir_final_surface_m<2.05" "wall_crossings<0.5" "mass_relative_drift<1e-12")
-swsph_case_test(hump_drain hump_drain/case.toml ARGS --threads 1 CHECKS
+swsph_case_test(hump_drain hump_drain/case.toml ARGS --threads 1 --set numerics.h_cap_factor=4 CHECKS
   "crest_min_wet_depth_m>0.3" "reservoir_final_surface_m>2.1" "wall_crossings<0.5" "mass_relative_drift<1e-12")
 swsph_case_test(dam_break_1d_dry_lax_friedrichs dam_break_1d_dry/case.toml
   ARGS --set numerics.stabiliser=lax_friedrichs CHECKS

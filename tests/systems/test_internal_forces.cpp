@@ -12,6 +12,7 @@
 #include <random>
 #include <string>
 #include <vector>
+#include <utility>
 
 #include "systems/depth_newton/depth_newton.hpp"
 #include "systems/fluxes/internal_forces.hpp"
@@ -199,6 +200,35 @@ TEST_CASE("two-shocks Riemann solver: equal states at rest give p* = P, approach
   CHECK(systems::riemann_two_shocks::star_pressure(real(0), real(1), 0, 0, k) == 0);
 }
 
+TEST_CASE("two-shocks Riemann weights: the pair weight puts p*/(rho_i rho_j sqrt(Omega_i Omega_j)) on both halves") {
+  // p_i, p_j are 1/(Omega rho^2). The seed's ("particle") weight gives (p* p_i, p* p_j); the pair weight gives
+  // p* sqrt(p_i p_j) on both halves: the same for equal densities, and for a thin particle (rho_i = 0.1, its pair
+  // 300) the thin half's coefficient 3000 times smaller than the particle weight's, the deep half's 3000 times
+  // larger (tolerance 1e-12 relative [float: 1e-5]).
+  const double tol = sizeof(real) == 8 ? 1e-12 : 1e-5;
+  systems::flux_constants own{real(9.81), real(1000), real(0), real(2)}, pair = own;
+  pair.pair_weight = true;
+  systems::pair_state s;
+  s.r = real(0.1), s.ex = 1, s.ey = 0, s.dl = real(0.3), s.dr = real(1e-4);
+  s.ulx = real(0.2), s.uly = 0, s.urx = real(0.5), s.ury = 0;
+  for (auto [rho_i, rho_j] : {std::pair<real, real>{real(300), real(300)}, {real(0.1), real(300)}}) {
+    CAPTURE(rho_i);
+    s.rho_i = rho_i, s.rho_j = rho_j, s.p_i = 1 / (rho_i * rho_i), s.p_j = 1 / (rho_j * rho_j);
+    const auto a = systems::riemann_two_shocks{}(s, own), b = systems::riemann_two_shocks{}(s, pair);
+    const double ps = systems::riemann_two_shocks::star_pressure(s.dl, s.dr, s.ulx, s.urx, own);
+    CHECK(double(a.ci) == doctest::Approx(ps * s.p_i).epsilon(tol));
+    CHECK(double(a.cj) == doctest::Approx(ps * s.p_j).epsilon(tol));
+    CHECK(double(b.ci) == doctest::Approx(ps / (double(rho_i) * rho_j)).epsilon(tol));
+    CHECK(b.ci == b.cj);
+    if (rho_i == rho_j) {
+      CHECK(double(b.ci) == doctest::Approx(double(a.ci)).epsilon(tol));
+    } else {
+      CHECK(double(a.ci) / double(b.ci) == doctest::Approx(3000).epsilon(1e-6));
+      CHECK(double(b.cj) / double(a.cj) == doctest::Approx(3000).epsilon(1e-6));
+    }
+  }
+}
+
 TEST_CASE("the vector stabilisers and MUSCL reconstruction equal the scalar ones lane by lane") {
   // Random pair states (wet, dry and vacuum lanes mixed) through the SIMD pair loop's evaluators, against the
   // scalar ones, to 8 ulp of the magnitudes involved (a vector FMA may round once where scalar code rounds twice).
@@ -234,16 +264,20 @@ TEST_CASE("the vector stabilisers and MUSCL reconstruction equal the scalar ones
     auto near = [](double a, double b, double scale) {
       return std::abs(a - b) <= 8 * std::numeric_limits<real>::epsilon() * (std::abs(scale) + 1e-300);
     };
-    auto compare = [&](auto stab) {
-      const auto cv = stab(v, k);
+    auto compare_with = [&](auto stab, const systems::flux_constants& kk) {
+      const auto cv = stab(v, kk);
       for (std::size_t l = 0; l < engine::lanes; ++l) {
-        const auto c = stab(s[l], k);
+        const auto c = stab(s[l], kk);
         const double scale = std::abs(double(c.ci)) + std::abs(double(c.cj)) + 1e-12;
         CHECK(near(cv.ci[l], c.ci, scale));
         CHECK(near(cv.cj[l], c.cj, scale));
       }
     };
+    auto compare = [&](auto stab) { compare_with(stab, k); };
     compare(systems::riemann_two_shocks{});
+    systems::flux_constants kp = k;
+    kp.pair_weight = true;
+    compare_with(systems::riemann_two_shocks{}, kp);
     compare(systems::lax_friedrichs{});
     compare(systems::artificial_viscosity{});
     compare(systems::no_stabiliser{});

@@ -138,11 +138,14 @@ TEST_CASE("splitting conserves mass and momentum and builds the hexagon") {
 
 namespace {
 /// The outermost radius and the largest speed of a 2-D radial dam break (column radius 500 m, 10 m deep, Δ = 25 m,
-/// splitting everywhere at area ratio 2) after 20 s, with the daughters' velocity rescale bounded by `ratio`.
-std::pair<double, double> radial_split_front(const std::string& ratio) {
+/// splitting everywhere at area ratio 2) after 20 s, with the daughters' velocity rescale bounded by `ratio`, and
+/// the case's `numerics` table (empty: the defaults).
+std::pair<double, double> radial_split_front(const std::string& ratio, const std::string& numerics = "") {
   const std::string text = R"([case]
 name = "radial_split"
 dimension = 2
+[numerics]
+)" + numerics + R"(
 [domain]
 x = [-3000.0, 3000.0]
 y = [-3000.0, 3000.0]
@@ -182,14 +185,22 @@ TEST_CASE("splitting a thinning front sends no water beyond where the flow can r
   // No water can be further from the centre than R0 + 2√(g h0) t (the dry-bed front speed) nor faster than
   // 2√(g h0). With the seed's unbounded rescale u_k ∝ d_c/d_k the vertex daughters placed on the film's edge got
   // many times their parent's speed and carried water far beyond that; with the daughters at their parent's velocity (velocity_ratio = 1, the default) none does.
+  // The failure is shown with the seed's numerics (Riemann pressure over each particle's own density, the depth
+  // floor h <= 4 h0), under which the thin film's daughters are fastest; the bound holds with both those and the
+  // defaults (which alone keep even the unbounded rescale within reach here: 769 m, 17.9 m/s).
   const double c0 = std::sqrt(9.81 * 10.0), reach = 500 + 2 * c0 * 20;
-  const auto [r_bounded, s_bounded] = radial_split_front("1.0");
-  const auto [r_seed, s_seed] = radial_split_front("1e9");
-  MESSAGE("outermost water " << r_bounded << " m (bounded), " << r_seed << " m (seed), reach " << reach
-                             << " m; fastest " << s_bounded << " m/s (bounded), " << s_seed << " m/s (seed), 2c0 "
-                             << 2 * c0 << " m/s");
+  const std::string seed_numerics = "riemann_weight = \"particle\"\nh_cap_factor = 4.0\n";
+  const auto [r_bounded, s_bounded] = radial_split_front("1.0", seed_numerics);
+  const auto [r_seed, s_seed] = radial_split_front("1e9", seed_numerics);
+  const auto [r_default, s_default] = radial_split_front("1.0");
+  MESSAGE("outermost water " << r_bounded << " m (bounded), " << r_seed << " m (seed), " << r_default
+                             << " m (bounded, default numerics), reach " << reach << " m; fastest " << s_bounded
+                             << " m/s (bounded), " << s_seed << " m/s (seed), " << s_default
+                             << " m/s (bounded, default numerics), 2c0 " << 2 * c0 << " m/s");
   CHECK(r_bounded <= reach);
   CHECK(s_bounded <= 2 * c0);
+  CHECK(r_default <= reach);
+  CHECK(s_default <= 2 * c0);
   CHECK(s_seed > 2 * c0);  // the failure the bound removes
   CHECK(r_seed > reach);
 }

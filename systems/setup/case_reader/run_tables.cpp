@@ -87,6 +87,10 @@ void read_numerics_table(const std::string& path, const toml::table& tab, case_c
     c.stabiliser = *k;
   }
   c.muscl = read_bool(t, tab, "muscl", true);
+  if (auto k = t.text("riemann_weight")) {
+    if (*k != "particle" && *k != "pair") t.fail("riemann_weight", "particle or pair, got '" + *k + "'");
+    c.riemann_weight = *k;
+  }
   c.viscosity_alpha = read_nonneg(t, "viscosity_alpha", 2.0);
   c.cfl = t.positive("cfl", 0.4);
   if (c.cfl > 1) t.fail("cfl", "a Courant number in (0, 1], got " + table_reader::fmt(c.cfl));
@@ -113,10 +117,11 @@ void read_numerics_table(const std::string& path, const toml::table& tab, case_c
   c.search_skin = t.positive("search_skin", 1.05);
   c.canonical_order = read_bool(t, tab, "canonical_order", false);
   if (c.search_skin < 1) t.fail("search_skin", "a factor >= 1, got " + table_reader::fmt(c.search_skin));
-  // The h bounds (depth_newton/smoothing_length_cap.hpp): without min_depth the fixed cap h_cap_factor (4) and
-  // no growth bound; with it no h_cap_factor unless given and a growth limit of 2.
-  const bool by_depth = tab.contains("min_depth");
-  c.min_depth = by_depth ? t.positive("min_depth") : 0.0;
+  // The h bounds (depth_newton/smoothing_length_cap.hpp): by default h follows the density law down to min_depth
+  // = 1 mm, with no h_cap_factor unless given and a growth limit of 2; an h_cap_factor given without min_depth is
+  // the fixed cap alone (the seed's depth floor, no growth bound unless given).
+  const bool by_depth = tab.contains("min_depth") || !tab.contains("h_cap_factor");
+  c.min_depth = by_depth ? t.positive("min_depth", 1e-3) : 0.0;
   c.h_cap_factor = by_depth && !tab.contains("h_cap_factor") ? 0.0 : t.positive("h_cap_factor", 4.0);
   if (c.h_cap_factor != 0 && c.h_cap_factor < 1)
     t.fail("h_cap_factor", "a factor >= 1, got " + table_reader::fmt(c.h_cap_factor));
