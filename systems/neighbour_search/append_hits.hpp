@@ -4,8 +4,9 @@
 /// fill): the 8 candidates' rows as one vector (GCC's vector extensions: a compiler feature, no intrinsics),
 /// permuted so that the hit lanes come first, in lane order (`pack_order`: entry m holds the lanes of mask
 /// m's set bits, lowest first), stored whole at the list's end, and the count advanced by the hits: the same
-/// entries in the same order as appending them one by one. The loop over the set bits it replaces took a
-/// mispredicted branch at its exit nearly every vector (DBDB 0.005 m: the list fill −29 % of its CPU time).
+/// entries in the same order as appending them one by one. It replaces a loop over the set bits, whose trip
+/// count (0-8) changes from vector to vector (DBDB 0.005 m: the list fill −29 % of its CPU time in the first
+/// 110 steps, −50 % over the whole run; README "Performance").
 
 #include <bit>
 #include <cstdint>
