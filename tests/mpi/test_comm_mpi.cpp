@@ -56,6 +56,19 @@ points my_points(std::size_t total, int dim) {
   }
   return p;
 }
+/// This rank's 2-D points of a set of `total` (my_points) as rows of `s` with their ids, positions scaled by `scale`.
+points fill_positions(particle_store& s, std::size_t total, double scale) {
+  s.add<components::position_x>();
+  s.add<components::position_y>();
+  auto p = my_points(total, 2);
+  for (std::size_t i = 0; i < p.id.size(); ++i) {
+    s.reserve_ids_below(p.id[i]);
+    const auto row = s.append(1);
+    s.get<components::position_x>()[row] = static_cast<real>(scale * p.x[i]);
+    s.get<components::position_y>()[row] = static_cast<real>(scale * p.y[i]);
+  }
+  return p;
+}
 }  // namespace
 
 TEST_CASE("collectives gather in rank order and reduce to the same bits on every rank") {
@@ -289,16 +302,8 @@ TEST_CASE("load_balance repartitions a set its cuts left uneven: even parts, eve
   auto& c = *g_comm;
   world w;
   auto& s = w.add_set("fluid");
-  s.add<components::position_x>();
-  s.add<components::position_y>();
-  auto p = my_points(3000, 2);
-  for (std::size_t i = 0; i < p.id.size(); ++i) {
-    s.reserve_ids_below(p.id[i]);
-    const auto row = s.append(1);
-    // The water gathered into the lower left corner (a fifth of each side) of the plane the cuts were made for.
-    s.get<components::position_x>()[row] = static_cast<real>(0.2 * p.x[i]);
-    s.get<components::position_y>()[row] = static_cast<real>(0.2 * p.y[i]);
-  }
+  // The water gathered into the lower left corner (a fifth of each side) of the plane the cuts were made for.
+  auto p = fill_positions(s, 3000, 0.2);
   auto& run = w.emplace<distributed_run>(std::string(distributed_resource));
   run.comm = &c;
   run.parts = make_decomposition(c, 2, decomposition_method::hilbert);
@@ -346,15 +351,7 @@ TEST_CASE("a kept halo holds every row a halo chosen afresh would, with the owne
   auto& c = *g_comm;
   world w;
   auto& s = w.add_set("fluid");
-  s.add<components::position_x>();
-  s.add<components::position_y>();
-  auto p = my_points(3000, 2);
-  for (std::size_t i = 0; i < p.id.size(); ++i) {
-    s.reserve_ids_below(p.id[i]);
-    const auto row = s.append(1);
-    s.get<components::position_x>()[row] = static_cast<real>(p.x[i]);
-    s.get<components::position_y>()[row] = static_cast<real>(p.y[i]);
-  }
+  auto p = fill_positions(s, 3000, 1.0);
   auto& run = w.emplace<distributed_run>(std::string(distributed_resource));
   run.comm = &c;
   run.parts = make_decomposition(c, 2, decomposition_method::hilbert);
