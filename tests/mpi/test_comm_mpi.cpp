@@ -56,6 +56,13 @@ points my_points(std::size_t total, int dim) {
   }
   return p;
 }
+/// The world's distributed run over `c`, with a Hilbert decomposition not yet partitioned.
+distributed_run& hilbert_run(world& w, communicator& c) {
+  auto& run = w.emplace<distributed_run>(std::string(distributed_resource));
+  run.comm = &c;
+  run.parts = make_decomposition(c, 2, decomposition_method::hilbert);
+  return run;
+}
 /// This rank's 2-D points of a set of `total` (my_points) as rows of `s` with their ids, positions scaled by `scale`.
 points fill_positions(particle_store& s, std::size_t total, double scale) {
   s.add<components::position_x>();
@@ -304,9 +311,7 @@ TEST_CASE("load_balance repartitions a set its cuts left uneven: even parts, eve
   auto& s = w.add_set("fluid");
   // The water gathered into the lower left corner (a fifth of each side) of the plane the cuts were made for.
   auto p = fill_positions(s, 3000, 0.2);
-  auto& run = w.emplace<distributed_run>(std::string(distributed_resource));
-  run.comm = &c;
-  run.parts = make_decomposition(c, 2, decomposition_method::hilbert);
+  auto& run = hilbert_run(w, c);
   run.parts->partition(p.x, p.y, p.w, p.id);  // cuts over the whole plane
   {
     std::vector<int> owner(s.size());
@@ -352,9 +357,7 @@ TEST_CASE("a kept halo holds every row a halo chosen afresh would, with the owne
   world w;
   auto& s = w.add_set("fluid");
   auto p = fill_positions(s, 3000, 1.0);
-  auto& run = w.emplace<distributed_run>(std::string(distributed_resource));
-  run.comm = &c;
-  run.parts = make_decomposition(c, 2, decomposition_method::hilbert);
+  auto& run = hilbert_run(w, c);
   migrate_rows(c, s, run.parts->partition(p.x, p.y, p.w, p.id));
   // Each particle's reach from its id and a factor the steps below change (a wider one forces a new choice):
   // one in 50 reaches twice as far and stays put, so that the rows that move (and must still be sent when the
