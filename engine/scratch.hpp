@@ -8,8 +8,9 @@
 /// at once before, 33 MB with the pool), and a slot keeps its capacity from step to step, so once warm
 /// nothing is allocated or faulted in (freeing the arrays after each use instead would make every step fault
 /// in tens of MB afresh).
-/// Slots by convention: reals 0-2 (the search's x, y, h copies; internal_forces' wave speed and pressure
-/// factor in 0-1; depth_newton's bound in 0; cell_sort's column buffer in 0), std::uint32_t 0-2 (a cell grid's
+/// Slots by convention: reals 0-2 (the search's x, y, h copies; internal_forces' wave speed, pressure
+/// factor and volume m/ρ in 0-2, its A − D in 3-4 with the surface-gradient pressure; gradients' volume in 2;
+/// depth_newton's bound in 0; cell_sort's column buffer in 0), std::uint32_t 0-2 (a cell grid's
 /// keys, order and cell starts, cell_grid::borrow) and 3 (the search's extra-pair offsets).
 /// A system that takes from the pool declares write_resource(scratch_resource), so that under the
 /// task-graph scheduler no two users run at once. Contents are not kept: a taken vector holds whatever its

@@ -72,7 +72,8 @@ template <class Kernel, class Stab, bool Muscl, bool Split>
 void force_loop(engine::parallel& par, const fluid_view& f, const engine::neighbour_list& ff,
                 const engine::neighbour_list* fv, const virtual_view& vv, const buffer_view& bv,
                 const solver_settings& st,
-                std::span<const real> wave, std::span<const real> pcoef, std::span<real> ax, std::span<real> ay,
+                std::span<const real> wave, std::span<const real> pcoef, std::span<const real> vol,
+                std::span<real> ax, std::span<real> ay,
                 std::span<real> D, std::span<real> sx, std::span<real> sy, std::size_t owned) {
   const Kernel kern;
   const Stab stab;
@@ -89,7 +90,7 @@ void force_loop(engine::parallel& par, const fluid_view& f, const engine::neighb
     const real hi = f.h[i], reach_i2 = kappa * kappa * hi * hi;
     const real ih_i = real(1) / hi;
     const real pi_i = pcoef[i];
-    const real ci = wave[i];
+    const real ci = Stab::reads_c_bar ? wave[i] : real(0);  // (no wave column otherwise)
     // Fluid neighbours, one lane-width block at a time (engine/simd.hpp): the padding lanes are i itself,
     // which r² > 10⁻¹⁸ masks out like a coincident particle.
     vreal vax = 0, vay = 0, vD = 0, vsx = 0, vsy = 0;
@@ -133,12 +134,13 @@ void force_loop(engine::parallel& par, const fluid_view& f, const engine::neighb
         s.dl = dj;
         s.dr = di;
       }
-      const vreal rho_j = engine::gather(f.rho, b), mj = engine::gather(f.m, b);
+      const vreal mj = engine::gather(f.m, b);
       s.rho_i = f.rho[i];
-      s.rho_j = rho_j;
+      s.rho_j = engine::gather(f.rho, b);  // gathered only where the stabiliser reads it (not Riemann)
       s.p_i = pi_i;
       s.p_j = engine::gather(pcoef, b);
-      s.c_bar = engine::vmax(vreal(ci), engine::gather(wave, b));
+      if constexpr (Stab::reads_c_bar) s.c_bar = engine::vmax(vreal(ci), engine::gather(wave, b));
+      else s.c_bar = 0;
       s.h_bar = real(0.5) * (hi + hj);
       const auto c = stab(s, k);
       const vreal coef = mj * (c.ci * dwi + c.cj * dwj);
@@ -155,7 +157,7 @@ void force_loop(engine::parallel& par, const fluid_view& f, const engine::neighb
         stdx::where(pair, vsx) -= coef_r * s.ex;
         stdx::where(pair, vsy) -= coef_r * s.ey;
       }
-      stdx::where(pair, vD) += mj / rho_j * ((ui - uj) * s.ex + (vi - vj) * s.ey) * dwi;
+      stdx::where(pair, vD) += engine::gather(vol, b) * ((ui - uj) * s.ex + (vi - vj) * s.ey) * dwi;
     }
     real axi = stdx::reduce(vax), ayi = stdx::reduce(vay), Di = stdx::reduce(vD);
     real sxi = 0, syi = 0;
@@ -216,7 +218,8 @@ void force_loop(engine::parallel& par, const fluid_view& f, const engine::neighb
       for (auto o : bv.list->of(i)) {
         // Buffer particles: Ω_o = 1, so 1/(Ω ρ²) = 1/ρ_o².
         const real rho_o = k.rho_w * bv.d[o];
-        const real c_o = std::sqrt(k.g * bv.d[o]) + std::sqrt(bv.u[o] * bv.u[o] + bv.v[o] * bv.v[o]);
+        const real c_o = Stab::reads_c_bar ? std::sqrt(k.g * bv.d[o]) + std::sqrt(bv.u[o] * bv.u[o] + bv.v[o] * bv.v[o])
+                                           : real(0);
         one_way(f.x[i] - bv.x[o], f.y[i] - bv.y[o], bv.m[o], bv.u[o], bv.v[o], bv.d[o], rho_o,
                 1 / (rho_o * rho_o), c_o, bv.h[o]);
       }
@@ -259,31 +262,39 @@ void internal_forces::run(engine::step_context& ctx) {
   auto ax = ctx.write<accel_x>("fluid");  // a_int; bed_sources adds the bed terms in place
   auto ay = ctx.write<accel_y>("fluid");
   auto D = ctx.write<continuity_rate>("fluid");
-  // Per-particle factors, once per step instead of once per pair: c + |u| and 1/(Ω ρ²) = d_m/(α ρ), for
-  // every row (halo rows are neighbours too); the pair loop computes the owned rows.
+  // Per-particle factors, once per step instead of once per pair: c + |u| (for the stabilisers that read c̄;
+  // two square roots a particle, 1 % of the DBDB step, that the Riemann solver does not need), 1/(Ω ρ²) =
+  // d_m/(α ρ) and m/ρ, for every row (halo rows are neighbours too); the pair loop computes the owned rows.
   const std::size_t n = f.x.size(), owned = ctx.owned("fluid");
   auto& pool = ctx.write_resource<engine::scratch>(engine::scratch_resource);
-  engine::scratch_vector<real> wave_buf(&pool, 0), pcoef_buf(&pool, 1);
+  engine::scratch_vector<real> wave_buf(&pool, 0), pcoef_buf(&pool, 1), vol_buf(&pool, 2);
   auto& wave = wave_buf.v;
   auto& pcoef = pcoef_buf.v;
-  wave.resize(n);
+  auto& vol = vol_buf.v;
+  const stabiliser_kind stabiliser = choice_ ? choice_->stabiliser : st.stabiliser;
+  static_assert(lax_friedrichs::reads_c_bar && artificial_viscosity::reads_c_bar && !riemann_two_shocks::reads_c_bar &&
+                !no_stabiliser::reads_c_bar);
+  const bool need_wave = stabiliser == stabiliser_kind::lax_friedrichs ||
+                         stabiliser == stabiliser_kind::artificial_viscosity;
+  if (need_wave) wave.resize(n);
   pcoef.resize(n);
+  vol.resize(n);
   // A particle is bounded (∂h/∂ρ = 0) where depth_newton held its h below the law's h(ρ): at the minimum-depth
   // cap or the growth bound (smoothing_length_cap.hpp); at the cap itself also when h(ρ) lies just below it.
   const real dm = static_cast<real>(st.dim), near = 1 - real(1e-6);
   const auto d0 = ctx.read<reference_depth>("fluid");
   engine::parallel_for(ctx.par(), n, [&](std::size_t i) {
-    wave[i] = std::sqrt(st.gravity * f.d[i]) + std::sqrt(f.u[i] * f.u[i] + f.v[i] * f.v[i]);
+    if (need_wave) wave[i] = std::sqrt(st.gravity * f.d[i]) + std::sqrt(f.u[i] * f.u[i] + f.v[i] * f.v[i]);
     const real hi = f.h[i];
     const bool bounded = hi >= near * smoothing_length_cap(st, f.h0[i], d0[i]) ||
                          hi < near * law_smoothing_length(st.dim, f.h0[i], st.water_density * d0[i], f.rho[i]);
     pcoef[i] = dm / (safe_alpha(f.al[i], f.rho[i], dm, bounded) * f.rho[i]);
+    vol[i] = f.m[i] / f.rho[i];  // V_j = m_j/ρ_j of the continuity sum: the pair loop's division, once per row
   });
-  const stabiliser_kind stabiliser = choice_ ? choice_->stabiliser : st.stabiliser;
   // Nothing reads the reconstruction without a stabiliser, so MUSCL is skipped there.
   const bool muscl = (choice_ ? choice_->muscl : st.muscl) && stabiliser != stabiliser_kind::none;
-  // With the surface-gradient pressure the loop also sums A − D, the part the balanced form replaces (slots 2-3, owned rows).
-  engine::scratch_vector<real> sx_buf(&pool, 2), sy_buf(&pool, 3);
+  // With the surface-gradient pressure the loop also sums A − D, the part the balanced form replaces (slots 3-4, owned rows).
+  engine::scratch_vector<real> sx_buf(&pool, 3), sy_buf(&pool, 4);
   if (surface_) {
     sx_buf.v.resize(owned);
     sy_buf.v.resize(owned);
@@ -295,7 +306,7 @@ void internal_forces::run(engine::step_context& ctx) {
       // The two run-time switches as compile-time ones (std::bool_constant arguments).
       auto loop = [&](auto use_muscl, auto split) {
         force_loop<K, decltype(stab), decltype(use_muscl)::value, decltype(split)::value>(
-            ctx.par(), f, ff, fv, vv, bv, st, wave, pcoef, ax, ay, D, sx, sy, owned);
+            ctx.par(), f, ff, fv, vv, bv, st, wave, pcoef, vol, ax, ay, D, sx, sy, owned);
       };
       auto with_split = [&](auto use_muscl) {
         if (surface_) loop(use_muscl, std::true_type{});

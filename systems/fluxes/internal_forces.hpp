@@ -51,8 +51,8 @@
 ///         open_boundary/* (with open boundaries); neighbours/fluid_fluid, fluid_virtual, fluid_open_boundary;
 ///         solver/settings; with the surface-gradient pressure grad_surface_x, _y, bed_gradient_x, _y.
 /// Writes: fluid/accel_x, accel_y (a_int; bed_sources turns them into the total in place), continuity_rate;
-///         the work-array pool engine/scratch (the per-particle c + |u| and 1/(Ω ρ²) of the step, real slots
-///         0-1, and A − D with the surface-gradient pressure, slots 2-3; not held between steps).
+///         the work-array pool engine/scratch (the per-particle c + |u|, 1/(Ω ρ²) and m/ρ of the step, real
+///         slots 0-2, and A − D with the surface-gradient pressure, slots 3-4; not held between steps).
 /// Phase:  fluxes.   Timing group: A(t).
 /// Choices (scheme.md §11.4, §11.6, §21.4): the image term is the full symmetric pair term for every
 /// stabiliser (the Riemann build of the code uses half of it, which leaves 51 % of the first-row pressure

@@ -26,7 +26,7 @@ struct pair_state_t {
   T urx, ury;         ///< reconstructed velocity of the right state
   T rho_i, rho_j;     ///< area densities
   T p_i, p_j;         ///< 1/(Ω ρ²) = d_m/(α ρ) of i and j
-  T c_bar;            ///< max(c_i + |u_i|, c_j + |u_j|)
+  T c_bar;            ///< max(c_i + |u_i|, c_j + |u_j|) (0 for an evaluator whose reads_c_bar is false)
   T h_bar;            ///< (h_i + h_j)/2
 };
 /// The scalar pair state.
@@ -62,6 +62,7 @@ using pair_coefficients = pair_coefficients_t<real>;
 /// is kicked to 100 m/s), the "pair" weight by d*²/(d_i d_j). Momentum stays pairwise exact either way.
 struct riemann_two_shocks {
   static constexpr const char* name = "riemann";
+  static constexpr bool reads_c_bar = false;  ///< the pair loop then forms no c + |u|
   /// p* = ½ ρ_w g d*² for the pair's reconstructed states.
   template <class T>
   SWSPH_SIMD_INLINE static T star_pressure(T dl, std::type_identity_t<T> dr, std::type_identity_t<T> vl, std::type_identity_t<T> vr,
@@ -99,6 +100,7 @@ struct riemann_two_shocks {
 /// δ = x_ij·(u^R − u^L). Pressure part P/(Ωρ²) = g/(2ρ_w Ω).
 struct lax_friedrichs {
   static constexpr const char* name = "lax_friedrichs";
+  static constexpr bool reads_c_bar = true;
   template <class T>
   SWSPH_SIMD_INLINE pair_coefficients_t<T> operator()(const pair_state_t<T>& s, const flux_constants& k) const {
     using std::sqrt;
@@ -120,6 +122,7 @@ struct lax_friedrichs {
 /// μ = h̄ δ/(r² + ε²), Π = −α_Π c̄ μ / ρ̄; else Π = 0. No quadratic term.
 struct artificial_viscosity {
   static constexpr const char* name = "artificial_viscosity";
+  static constexpr bool reads_c_bar = true;
   template <class T>
   SWSPH_SIMD_INLINE pair_coefficients_t<T> operator()(const pair_state_t<T>& s, const flux_constants& k) const {
     const T delta = s.r * (s.ex * (s.urx - s.ulx) + s.ey * (s.ury - s.uly));
@@ -133,6 +136,7 @@ struct artificial_viscosity {
 /// all; for custom pipelines that study what the stabilisers do).
 struct no_stabiliser {
   static constexpr const char* name = "none";
+  static constexpr bool reads_c_bar = false;
   template <class T>
   SWSPH_SIMD_INLINE pair_coefficients_t<T> operator()(const pair_state_t<T>& s, const flux_constants& k) const {
     return lax_friedrichs::pressure_plus(s, k, T(0));

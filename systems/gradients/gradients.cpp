@@ -9,6 +9,7 @@
 #include "components/particle.hpp"
 #include "components/shallow_water.hpp"
 #include "engine/neighbour_list.hpp"
+#include "engine/scratch.hpp"
 #include "engine/simd.hpp"
 #include "engine/step_context.hpp"
 #include "systems/boundaries/buffer_view.hpp"
@@ -39,6 +40,11 @@ void gradients::declare(engine::access& a) const {
     a.read<bed_elevation>("fluid").read<bed_gradient_x>("fluid").read<bed_gradient_y>("fluid");
     a.write<grad_surface_x>("fluid").write<grad_surface_y>("fluid");
   }
+  a.write_resource(engine::scratch_resource);
+}
+
+void gradients::attach(engine::world& w) {
+  if (!w.has(engine::scratch_resource)) w.emplace<engine::scratch>(engine::scratch_resource);
 }
 
 void gradients::run(engine::step_context& ctx) {
@@ -92,6 +98,14 @@ void gradients::run(engine::step_context& ctx) {
   const int dim = st.dim;
   const real image_factor = 2 * st.h_over_dx;
   const std::uint32_t* index = ff.index.data();
+  // V_j = m_j/ρ_j of every row (halo rows are neighbours too), once per row instead of once per pair: the
+  // same division, so the same bits.
+  auto& pool = ctx.write_resource<engine::scratch>(engine::scratch_resource);
+  engine::scratch_vector<real> vol_buf(&pool, 2);
+  auto& vol = vol_buf.v;
+  vol.resize(x.size());
+  engine::parallel_for(ctx.par(), x.size(), [&](std::size_t i) { vol[i] = m[i] / rho[i]; });
+  const std::span<const real> V(vol);
   with_kernel(st.kernel, [&](auto kern) {
     const real kappa = decltype(kern)::support;
     engine::parallel_for(ctx.par(), ctx.owned("fluid"), [&](std::size_t i) {  // owned rows (halo: neighbours)
@@ -141,7 +155,7 @@ void gradients::run(engine::step_context& ctx) {
           if (stdx::none_of(in)) continue;
           const vreal r = sqrt(r2);
           const vreal dw = decltype(kern)::dw_inv(r, ih, dim);
-          const vreal mj = engine::gather(m, b), Vj = mj / engine::gather(rho, b);
+          const vreal mj = engine::gather(m, b), Vj = engine::gather(V, b);
           stdx::where(in, va) -= mj * r * dw;
           const vreal dwr = dw / r, wx = dwr * dx, wy = dwr * dy;  // one division for both
           stdx::where(in, m00) -= Vj * wx * dx;

@@ -21,7 +21,8 @@
 /// Writes: fluid/alpha, grad_depth_{x,y}, grad_u_{x,y}, grad_v_{x,y}; with the surface gradient
 ///         grad_surface_{x,y}; correction_matrix where the fluid set
 ///         has that column (each L_i is applied as it is computed and no system reads it back, so the solver
-///         stores it only for an output that writes it: 32 B per particle otherwise saved).
+///         stores it only for an output that writes it: 32 B per particle otherwise saved); the work-array pool
+///         engine/scratch (V = m/ρ of every row, real slot 2, while it runs).
 /// Phase:  gradients.   Timing group: C(t).
 /// Choice (scheme.md §10 [!]): L and the gradients are always built, whichever density solver or splitting
 /// setting is used (the splitting build of the code leaves L = 0, so MUSCL is inert there). Images enter α
@@ -45,6 +46,7 @@ class gradients final : public engine::system {
   engine::phase phase() const override { return engine::phase::gradients; }
   engine::timing_group group() const override { return engine::timing_group::depth; }
   void declare(engine::access& a) const override;
+  void attach(engine::world& w) override;
   void run(engine::step_context& ctx) override;
 
  private:
