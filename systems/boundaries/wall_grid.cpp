@@ -95,18 +95,32 @@ void wall_grid::for_each_candidate(double px, double py, double qx, double qy, F
   // step), and the cells come from a product with 1/c: a last-bit difference in either moves a sample or a
   // cell boundary by far less than the c/4 margin of the binning, so the same segments are found.
   const double rx = qx - px, ry = qy - py;
-  const double len = std::sqrt(rx * rx + ry * ry);
-  const auto samples = static_cast<std::int64_t>(std::ceil(len * (2 * inv_cell_)));
   std::int64_t last = -1;
-  for (std::int64_t s = 0; s <= samples; ++s) {
-    const double t = samples > 0 ? static_cast<double>(s) / static_cast<double>(samples) : 0.0;
-    const double cx = std::floor((px + t * rx - x0_) * inv_cell_), cy = std::floor((py + t * ry - y0_) * inv_cell_);
-    if (!(cx >= 0 && cy >= 0 && cx < static_cast<double>(nx_) && cy < static_cast<double>(ny_))) continue;
+  auto visit = [&](double sx, double sy) {
+    const double cx = std::floor((sx - x0_) * inv_cell_), cy = std::floor((sy - y0_) * inv_cell_);
+    if (!(cx >= 0 && cy >= 0 && cx < static_cast<double>(nx_) && cy < static_cast<double>(ny_))) return;
     const std::int64_t c = static_cast<std::int64_t>(cy) * nx_ + static_cast<std::int64_t>(cx);
-    if (c == last) continue;
+    if (c == last) return;
     last = c;
     for (std::uint32_t k = offset_[static_cast<std::size_t>(c)]; k < offset_[static_cast<std::size_t>(c) + 1]; ++k)
       f(index_[k]);
+  };
+  // A move of at most c/2 (nearly every one: a step moves a particle a fraction of h, c is 2Δ) is sampled
+  // at its two ends only, as the loop below does with one interval, without its square root, ceil and
+  // divisions (the two queries a particle a step were 4-5 % of the DBDB 0.005 m profile). At the c/2
+  // boundary the test may round the other way than ceil(len·2/c) ≤ 1: either sampling finds every segment
+  // the move can cross.
+  const double len2 = rx * rx + ry * ry;
+  if (len2 * (4 * inv_cell_ * inv_cell_) <= 1) {
+    visit(px, py);
+    visit(px + rx, py + ry);
+    return;
+  }
+  const double len = std::sqrt(len2);
+  const auto samples = static_cast<std::int64_t>(std::ceil(len * (2 * inv_cell_)));
+  for (std::int64_t s = 0; s <= samples; ++s) {
+    const double t = static_cast<double>(s) / static_cast<double>(samples);
+    visit(px + t * rx, py + t * ry);
   }
 }
 
