@@ -94,7 +94,8 @@
 ///                domain); or series = "file.csv" (relative to the case; header "time" plus any of depth,
 ///                velocity, discharge; times increasing from <= 0 up to >= [time].end). Inflow needs velocity
 ///                or discharge (and depth if supercritical), outflow needs depth.
-///   [splitting]  eta (0.4), alpha (0.9), min_depth (1e-4 m), area_ratio (0.9), velocity_ratio (1);
+///   [splitting]  eta (0.4), alpha (0.9), min_depth (1e-4 m), area_ratio (0.9), reference
+///                ("largest_initial" or "lattice"), velocity_ratio (1);
 ///                [[splitting.zone]] x, y,
 ///                area_ratio (default the table's)
 ///   [merging]    area_ratio (0.5); [[merging.zone]] x, y, area_ratio (default the table's): pairs of particles
@@ -292,7 +293,11 @@ struct splitting_config {
   double eta = 0.4;            ///< daughter distance ratio ε
   double alpha = 0.9;          ///< smoothing ratio α_s
   double min_depth = 1e-4;     ///< minimum depth for splitting [m]
-  double area_ratio = 0.9;     ///< default trigger: area > ratio × largest initial area
+  double area_ratio = 0.9;     ///< default trigger: area > ratio × the reference area
+  /// The reference area: "largest_initial" (the seed's: the largest initial m/ρ among the particles of the
+  /// block) or "lattice" (the block's lattice cell, Δ² or Δ in 1-D: a block whose masses were fitted, e.g. water
+  /// from a surface raster, has outliers of several Δ² at its walls that would otherwise set every trigger).
+  std::string reference = "largest_initial";
   double velocity_ratio = 1;   ///< bound on d_c/d_k in the daughters' velocity rescale (1: the parent's velocity)
   struct zone {
     double x_min, x_max, y_min, y_max, area_ratio;  ///< rectangle (a polygon zone: its bounding box) and trigger ratio

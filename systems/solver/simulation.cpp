@@ -509,6 +509,9 @@ void simulation::initialise() {
       auto& ss = static_cast<particle_splitting&>(*node.sys).settings();
       ss.area_max0 = amax;
       ss.block_area_max = blocks;
+      // splitting.reference = "lattice": each block's own lattice cell instead of its largest initial area.
+      if (case_.splitting.reference == "lattice")
+        for (auto& [lattice_area, reference] : ss.block_area_max) reference = lattice_area;
     }
     if (case_.merging.enabled && step_.contains("particle_merging")) {
       auto& node = step_.nodes()[step_.index_of("particle_merging")];

@@ -75,6 +75,11 @@ void read_splitting_table(const std::string& path, const toml::table& tab, case_
   sp.alpha = t.positive("alpha", 0.9);
   sp.min_depth = read_nonneg(t, "min_depth", 1e-4);
   sp.area_ratio = t.positive("area_ratio", 0.9);
+  if (auto k = t.text("reference")) {
+    if (*k != "largest_initial" && *k != "lattice")
+      t.fail("reference", "largest_initial or lattice, got '" + *k + "'");
+    sp.reference = *k;
+  }
   sp.velocity_ratio = t.positive("velocity_ratio", 1.0);
   if (sp.velocity_ratio < 1)
     t.fail("velocity_ratio", "a factor >= 1, got " + table_reader::fmt(sp.velocity_ratio));

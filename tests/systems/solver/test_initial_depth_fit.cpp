@@ -2,6 +2,7 @@
 // reservoir given by its surface (12 m) has every particle's SPH surface b_i + d_i within 1 cm of 12 m after the
 // mass fit (fit_depth, the default over a raster bed) with the seed's depth floor, and within 3.5 cm with the default
 // min_depth (two shoreline particles at the fit's mass limit), while the unfitted start is off by decimetres.
+// With splitting.reference = "lattice" the split trigger is ratio × Δ², not ratio × the fit's largest (outlier) area.
 #include <doctest/doctest.h>
 #include <gdal_priv.h>
 #include <unistd.h>
@@ -12,6 +13,7 @@
 #include "components/particle.hpp"
 #include "components/shallow_water.hpp"
 #include "systems/solver/simulation.hpp"
+#include "systems/splitting/particle_splitting.hpp"
 #include "test_support.hpp"
 
 using namespace swsph;
@@ -99,5 +101,37 @@ TEST_CASE("a reservoir over a steep raster valley starts flat within 1 cm (3.5 c
   CHECK(fitted_floor < 0.01);
   CHECK(fitted < 0.035);
   CHECK(unfitted > 0.1);
+  fs::remove_all(dir);
+}
+
+TEST_CASE("splitting.reference = \"lattice\": a fitted block's outlier areas do not set its split trigger") {
+  // The fit gives the particles at the ends of the valley several Δ² of area (water put back where the kernel
+  // reaches past the shore), so the seed's reference (the largest initial area) is a multiple of the lattice
+  // cell; with reference = "lattice" the trigger is ratio × Δ² whatever the fit did.
+  const auto dir = write_valley();
+  auto reference = [&](const std::string& choice) {
+    engine::system_registry reg;
+    systems::register_solver_systems(reg);
+    const std::string text = case_text("", "") + "[splitting]\narea_ratio = 3.0\n" + choice +
+                             "\n[[splitting.zone]]\nx = [0.0, 120.0]\ny = [0.0, 60.0]\n";
+    systems::simulation sim(systems::load_case_text(text, (dir / "case.toml").string()), engine::backend_kind::serial,
+                            1, reg);
+    sim.initialise();
+    auto& f = sim.world().set("fluid");
+    auto m = f.get<components::mass>();
+    auto rho = f.get<components::density>();
+    double amax = 0;
+    for (std::size_t i = 0; i < f.size(); ++i) amax = std::max(amax, static_cast<double>(m[i] / rho[i]));
+    auto& node = sim.step_pipeline().nodes()[sim.step_pipeline().index_of("particle_splitting")];
+    const auto& ss = static_cast<systems::particle_splitting&>(*node.sys).settings();
+    return std::pair{ss.reference_area(4.0), amax};  // the block's lattice cell: 2 m × 2 m
+  };
+  const auto [seed_ref, seed_max] = reference("");
+  const auto [lattice_ref, lattice_max] = reference("reference = \"lattice\"");
+  MESSAGE("reference area: largest_initial " << seed_ref << " m², lattice " << lattice_ref << " m²");
+  CHECK(seed_ref == seed_max);
+  CHECK(seed_ref > 1.5 * 4.0);
+  CHECK(lattice_ref == 4.0);
+  CHECK(lattice_max == seed_max);
   fs::remove_all(dir);
 }
