@@ -3,12 +3,17 @@
 
 #include "engine/particle_store.hpp"
 
+#include <algorithm>
 #include <limits>
+#include <numeric>
+
 
 namespace swsph::engine {
 
 namespace {
 constexpr std::uint32_t no_row = std::numeric_limits<std::uint32_t>::max();
+/// Rows from which a parallel reorder shares the columns out between the threads (below: one thread).
+constexpr std::size_t split_columns_from = 16384;
 }
 
 particle_store::particle_store(std::string name) : name_(std::move(name)) { add<particle_id>(); }
@@ -146,11 +151,40 @@ void particle_store::reorder_columns(std::span<const std::uint32_t> order, std::
       seen[o] = true;
     }
   }
-  for (auto& c : columns_) {
-    if (buffer)
-      c->permute(order, *buffer, *par);
-    else
-      c->permute(order);
+  if (buffer && par->threads() > 1 && size_ >= split_columns_from && size_ < 2 * 65536) {
+    // Below the rows where column_base::permute splits each column (2 x 65536), the columns themselves are
+    // shared out: one fork-join for the whole sort, each thread permuting whole columns through its own
+    // work vector (the first part through `buffer`), so the copies are no longer the main thread's alone
+    // while the worker waits. Largest column first to the least loaded part, by bytes per row (a column
+    // permuted in place, a matrix per row, counted three times: its cycles are a chain of scattered reads).
+    // Each column is permuted exactly as on one thread: the same bits.
+    const std::size_t parts = static_cast<std::size_t>(par->threads());
+    auto cost = [&](std::size_t k) {
+      const std::size_t b = columns_[k]->element_size();
+      return b > sizeof(real) ? 3 * b : b;
+    };
+    std::vector<std::size_t> by_cost(columns_.size()), part_of(columns_.size()), load(parts, 0);
+    std::iota(by_cost.begin(), by_cost.end(), std::size_t(0));
+    std::stable_sort(by_cost.begin(), by_cost.end(), [&](std::size_t u, std::size_t w) { return cost(u) > cost(w); });
+    for (auto k : by_cost) {
+      const auto p = static_cast<std::size_t>(std::min_element(load.begin(), load.end()) - load.begin());
+      part_of[k] = p;
+      load[p] += cost(k);
+    }
+    static const auto serial = make_parallel(backend_kind::serial, 1);
+    par->for_range(parts, 1, [&](std::size_t b, std::size_t e) {
+      thread_local std::vector<real> own;
+      for (std::size_t p = b; p < e; ++p)
+        for (std::size_t k = 0; k < columns_.size(); ++k)
+          if (part_of[k] == p) columns_[k]->permute(order, p == 0 ? *buffer : own, *serial);
+    });
+  } else {
+    for (auto& c : columns_) {
+      if (buffer)
+        c->permute(order, *buffer, *par);
+      else
+        c->permute(order);
+    }
   }
   rebuild_reverse_map();
   ++epoch_;

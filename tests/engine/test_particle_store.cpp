@@ -83,8 +83,10 @@ TEST_CASE("reorder through a work buffer, in parallel, gives what the in-place r
   for (auto bk : test::all_backends()) {
     CAPTURE(engine::backend_name(bk));
     auto par = engine::make_parallel(bk, test::test_threads());
-    // 10007 rows run on the calling thread, 140001 in parallel chunks (from 2 × 65536 rows).
-    for (auto [rows, have] : {std::pair<std::size_t, std::size_t>{10007, 0}, {10007, 20000}, {140001, 0}}) {
+    // 10007 rows run on the calling thread, 40009 with the columns shared out between the threads (from
+    // 16384 rows on more than one thread), 140001 in parallel chunks of each column (from 2 × 65536 rows).
+    for (auto [rows, have] : {std::pair<std::size_t, std::size_t>{10007, 0}, {10007, 20000}, {40009, 0},
+                              {40009, 50000}, {140001, 0}}) {
       CAPTURE(rows);
       particle_store a("fluid"), b("fluid");
       for (auto* s : {&a, &b}) {
