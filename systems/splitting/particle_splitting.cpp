@@ -22,6 +22,11 @@ namespace swsph::systems {
 
 using namespace components;
 
+namespace {
+/// Rows per block of the parallel candidate test.
+constexpr std::size_t candidate_block = 4096;
+}  // namespace
+
 void particle_splitting::declare(engine::access& a) const {
   a.structural("fluid").read_resource(settings_resource).write_resource(split_families_resource);
   if (walls_) a.read_resource(wall_grid_resource);
@@ -41,19 +46,33 @@ void particle_splitting::run(engine::step_context& ctx) {
   const int nv = one_d ? 2 : 6;  // vertex daughters
   if (one_d && !(fraction_1d_ > 0)) fraction_1d_ = split_vertex_fraction_1d(st.kernel, settings_.eta, settings_.alpha);
   const double fraction = one_d ? fraction_1d_ : split_vertex_fraction;
+  // Which particles are candidates, and then which candidates a wall blocks, are tested by all threads: the
+  // rows in fixed blocks, each block listing its own candidates, then joined in block order (row order,
+  // whatever the threads); then a flag per candidate.
   candidates_.clear();
   {
     auto x = f.get<position_x>(), y = f.get<position_y>(), m = f.get<mass>(), d = f.get<depth>();
     auto lattice = f.get<area>();
-    for (std::uint32_t i = 0; i < f.size(); ++i) {
-      if (!(d[i] > settings_.min_depth)) continue;
-      const double a = m[i] / (rho_w * d[i]);
-      for (const auto& z : settings_.zones)
-        if (z.contains(x[i], y[i])) {
-          if (a > z.area_ratio * settings_.reference_area(lattice[i])) candidates_.push_back(i);
-          break;
+    const std::size_t n = f.size(), blocks = (n + candidate_block - 1) / candidate_block;
+    if (block_candidates_.size() < blocks) block_candidates_.resize(blocks);
+    ctx.par().for_range(blocks, 1, [&](std::size_t b0, std::size_t b1) {
+      for (std::size_t b = b0; b < b1; ++b) {
+        auto& found = block_candidates_[b];
+        found.clear();
+        const std::size_t last = std::min(n, (b + 1) * candidate_block);
+        for (auto i = static_cast<std::uint32_t>(b * candidate_block); i < last; ++i) {
+          if (!(d[i] > settings_.min_depth)) continue;
+          const double a = m[i] / (rho_w * d[i]);
+          for (const auto& z : settings_.zones)
+            if (z.contains(x[i], y[i])) {
+              if (a > z.area_ratio * settings_.reference_area(lattice[i])) found.push_back(i);
+              break;
+            }
         }
-    }
+      }
+    });
+    for (std::size_t b = 0; b < blocks; ++b)
+      candidates_.insert(candidates_.end(), block_candidates_[b].begin(), block_candidates_[b].end());
   }
   // Parents in id order, so the daughters' ids (issued in that order) do not depend on the store's order.
   {
@@ -63,29 +82,39 @@ void particle_splitting::run(engine::step_context& ctx) {
   const wall_grid* walls = walls_ ? &ctx.read_resource<wall_grid>(wall_grid_resource) : nullptr;
   std::size_t skipped = 0;
   parents_.clear();
-  for (const auto i : candidates_) {
-    if (walls) {
-      // A daughter must not be placed on the other side of a wall (a thin dam wall is thinner than the
-      // hexagon near its corners): such a particle is left unsplit.
-      const real xP0 = f.get<position_x>()[i], yP0 = f.get<position_y>()[i];
-      const double reach0 = settings_.eta * f.get<smoothing_length>()[i];
-      const real u0 = f.get<velocity_x>()[i], v0 = f.get<velocity_y>()[i];
-      const double th0 = (std::abs(u0) > 1e-3 || std::abs(v0) > 1e-3) ? std::atan2(v0, u0) : 0.0;
-      bool blocked = false;
-      for (int k = 0; k < nv && !blocked; ++k) {
-        const double th = one_d ? k * std::numbers::pi : th0 + k * std::numbers::pi / 3;  // 1-D: x ± ε h_P
-        // Test a little beyond the daughter (its own support must not straddle the wall either), and keep
-        // every daughter at least half the daughters' spacing from any wall.
-        const double cs = std::cos(th), sn = one_d ? 0.0 : std::sin(th);
-        blocked = walls->crosses(xP0, yP0, xP0 + 1.5 * reach0 * cs, yP0 + 1.5 * reach0 * sn) ||
-                  walls->near(xP0 + reach0 * cs, yP0 + reach0 * sn, 0.5 * reach0);
+  if (walls) {
+    // A daughter must not be placed on the other side of a wall (a thin dam wall is thinner than the
+    // hexagon near its corners): such a particle is left unsplit.
+    auto x = f.get<position_x>(), y = f.get<position_y>(), h = f.get<smoothing_length>();
+    auto u = f.get<velocity_x>(), v = f.get<velocity_y>();
+    blocked_.resize(candidates_.size());
+    ctx.par().for_range(candidates_.size(), 4, [&](std::size_t c0, std::size_t c1) {
+      for (std::size_t c = c0; c < c1; ++c) {
+        const auto i = candidates_[c];
+        const real xP0 = x[i], yP0 = y[i];
+        const double reach0 = settings_.eta * h[i];
+        const real u0 = u[i], v0 = v[i];
+        const double th0 = (std::abs(u0) > 1e-3 || std::abs(v0) > 1e-3) ? std::atan2(v0, u0) : 0.0;
+        bool blocked = false;
+        for (int k = 0; k < nv && !blocked; ++k) {
+          const double th = one_d ? k * std::numbers::pi : th0 + k * std::numbers::pi / 3;  // 1-D: x ± ε h_P
+          // Test a little beyond the daughter (its own support must not straddle the wall either), and keep
+          // every daughter at least half the daughters' spacing from any wall.
+          const double cs = std::cos(th), sn = one_d ? 0.0 : std::sin(th);
+          blocked = walls->crosses(xP0, yP0, xP0 + 1.5 * reach0 * cs, yP0 + 1.5 * reach0 * sn) ||
+                    walls->near(xP0 + reach0 * cs, yP0 + reach0 * sn, 0.5 * reach0);
+        }
+        blocked_[c] = blocked;
       }
-      if (blocked) {
+    });
+    for (std::size_t c = 0; c < candidates_.size(); ++c) {
+      if (blocked_[c])
         ++skipped;
-        continue;
-      }
+      else
+        parents_.push_back(candidates_[c]);
     }
-    parents_.push_back(i);
+  } else {
+    parents_ = candidates_;
   }
   // Every split of this step over all ranks, in parent-id order: the j-th takes the ids base + nv j .. base + nv j +
   // nv − 1 (nv vertex daughters: 6, or 2 in 1-D), base the next id before the step (the same on every rank), so the

@@ -126,6 +126,8 @@ class particle_splitting final : public engine::system {
   bool walls_ = false, distributed_ = false;
   std::uint64_t total_ = 0;
   std::vector<std::uint32_t> candidates_, parents_;
+  std::vector<std::vector<std::uint32_t>> block_candidates_;  // per block of rows: its candidates
+  std::vector<std::uint8_t> blocked_;                         // per candidate: a wall blocks its daughters
   double fraction_1d_ = 0;  ///< split_vertex_fraction_1d for the run's kernel (computed on the first 1-D step)
 };
 

@@ -10,6 +10,7 @@
 #include "components/particle.hpp"
 #include "components/shallow_water.hpp"
 #include "solver_test_world.hpp"
+#include "systems/boundaries/wall_grid.hpp"
 #include "systems/depth_newton/depth_newton.hpp"
 #include "systems/splitting/particle_splitting.hpp"
 #include "systems/solver/simulation.hpp"
@@ -28,12 +29,14 @@ struct outcome {
 /// spacing from the nearest particles (on the lattice, whether 0.35 counts as inside depends on the real type's rounding).
 systems::refinement_zone square_zone() { return {0.3, 0.8, 0.3, 0.8, 0.9, {}}; }
 
-outcome run(engine::backend_kind b, int threads, const systems::refinement_zone& zone = square_zone()) {
+/// Splits on an m x m lattice of spacing 0.1 in `zone`; with `walls`, the splitting system tests them.
+outcome run(engine::backend_kind b, int threads, const systems::refinement_zone& zone = square_zone(),
+            int m = 12, const std::vector<systems::wall_line>& walls = {}) {
   engine::world w;
   systems::solver_settings st;
   st.dim = 2;
   test::put_settings(w, st);
-  const int m = 12;
+  if (!walls.empty()) w.emplace<systems::wall_grid>(systems::wall_grid_resource, systems::wall_grid(walls));
   const real dx = real(0.1);
   auto& f = test::add_fluid(w, static_cast<std::size_t>(m * m));
   auto plug = f.add_column<float>("pollutant");
@@ -54,7 +57,7 @@ outcome run(engine::backend_kind b, int threads, const systems::refinement_zone&
   ss.area_max0 = dx * dx;
   ss.zones.push_back(zone);
   engine::pipeline p;
-  auto& split = p.emplace<systems::particle_splitting>(ss);
+  auto& split = p.emplace<systems::particle_splitting>(ss, !walls.empty());
   test::add_search(p, st, false, false, st.search_skin);
   p.emplace<systems::depth_newton>(false);
   p.emplace<systems::split_velocity>();
@@ -229,4 +232,20 @@ TEST_CASE("a polygon zone splits only the particles strictly inside its polygon"
   CHECK(out.splits == expected);
   CHECK(out.by_id.size() == 144 + 6 * expected);
   for (auto b : test::all_backends()) CHECK(run(b, test::test_threads(), z).by_id == out.by_id);
+}
+
+// On a lattice of 80 x 80 (rows in two blocks of the parallel candidate test) with a wall through its middle,
+// every particle splits but the two columns beside the wall (their hexagon would cross it), and the particles
+// are the same bits under every backend and thread count.
+TEST_CASE("splitting many particles beside a wall: the same particles under every backend and thread count") {
+  const systems::refinement_zone all{0, 8, 0, 8, 0.9, {}};
+  const std::vector<systems::wall_line> wall{{4, -1, 4, 9, 0.05}};
+  const auto ref = run(engine::backend_kind::serial, 1, all, 80, wall);
+  CHECK(ref.splits == 80 * 80 - 2 * 80);
+  CHECK(ref.by_id.size() == 80 * 80 + 6 * ref.splits);
+  for (auto [b, t] : test::all_runs()) {
+    CAPTURE(engine::backend_name(b));
+    CAPTURE(t);
+    CHECK(run(b, t, all, 80, wall).by_id == ref.by_id);
+  }
 }
