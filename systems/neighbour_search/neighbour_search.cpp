@@ -37,7 +37,11 @@ constexpr real cell_margin = real(1.25);
 /// what does not fit goes to the block's spill buffer, closed up in place afterwards.
 constexpr std::size_t region_margin = 16;
 /// Big targets per parallel block of the pass that finds their pairs.
-constexpr std::size_t big_block = 64;
+constexpr std::size_t big_block = 16;
+/// Runs of blocks per thread in the list fill (see share_out in build).
+constexpr std::size_t fill_runs_per_thread = 8;
+/// Lists of at least this many entries are closed up by all threads (below: the main thread alone).
+constexpr std::size_t parallel_close_up_from = 16384;
 
 /// Asks the kernel to back the 2 MiB-aligned inside of a freshly reserved list with huge pages (Linux,
 /// transparent huge pages in `madvise` mode, as on this machine). A list that outgrows its capacity is
@@ -55,6 +59,22 @@ void advise_huge_pages(const void* p, std::size_t bytes) {
 #else
   (void)p, (void)bytes;
 #endif
+}
+
+/// Splits the items 0 .. n-1, item k costing cost(k), into at most `runs` contiguous runs of about equal
+/// cost: run r is items first[r] .. first[r+1]-1. (How the work is shared out only, never what is computed.)
+template <class Cost>
+void balanced_runs(std::size_t n, std::size_t runs, Cost&& cost, std::vector<std::size_t>& first) {
+  runs = std::min(runs, n);
+  first.assign(runs + 1, n);
+  first[0] = 0;
+  double all = 0;
+  for (std::size_t k = 0; k < n; ++k) all += cost(k);
+  double acc = 0;
+  for (std::size_t r = 1, k = 0; r < runs; ++r) {
+    while (k < n && acc < all * static_cast<double>(r) / static_cast<double>(runs)) acc += cost(k++);
+    first[r] = k;
+  }
 }
 
 real max_of(engine::parallel& par, std::span<const real> v) {
@@ -219,9 +239,20 @@ void neighbour_builder::build(engine::parallel& par, const point_cloud& src, con
   const real s2 = support * support;
   const long nx = grid_.nx();
   using engine::vreal;
+  // The blocks are handed out in runs of about equal entries in the previous build (a block's cost follows
+  // its entries, which vary several-fold across a front), so that OpenMP's static share of runs is as
+  // balanced as TBB's dynamic chunks; without previous counts, one block a run. Each block is filled alike
+  // whichever thread takes it: the same list.
+  auto share_out = [&](bool by_counts) {
+    if (by_counts)
+      balanced_runs(nblocks, fill_runs_per_thread * static_cast<std::size_t>(par.threads()),
+                    [&](std::size_t b) { return static_cast<double>(block_used_[b] + 1); }, fill_run_);
+    else
+      balanced_runs(nblocks, nblocks, [](std::size_t) { return 1.0; }, fill_run_);
+  };
   auto fill = [&](bool counting) {
-  par.for_range(nblocks, 1, [&](std::size_t b0, std::size_t b1) {
-    for (std::size_t b = b0; b < b1; ++b) {
+  par.for_range(fill_run_.size() - 1, 1, [&](std::size_t r0, std::size_t r1) {
+    for (std::size_t b = fill_run_[r0]; b < fill_run_[r1]; ++b) {
       auto& buf = blocks_[b];  // one source's hits
       auto& spill = spill_[b];
       const std::size_t cap = region_[b + 1] - region_[b];
@@ -319,41 +350,102 @@ void neighbour_builder::build(engine::parallel& par, const point_cloud& src, con
     }
   });
   };
+  share_out(!counted);
   if (counted) {
     fill(true);
     lay_out();
+    share_out(true);
   }
   fill(false);
   fresh_counts_ = true;
-  for (std::size_t i = 0; i < n; ++i) out.offset[i + 1] += out.offset[i];
-  // Close up the regions in place: block b's entries (its region's, then its spill's) go to final_[b]. Blocks
-  // that move right are placed first, from the last one down, then those that move left, from the first up:
-  // no destination then overlaps a source still to be read. Only a list longer than the vector (more
-  // growth than all the margins together) is assembled in a new, exact vector.
-  const std::size_t total = out.offset[n];
+  // Block b's entries (its region's, then its spill's) go to final_[b]; its sources' offsets are the running
+  // sum of their counts from there (integers: the same list whatever the split between threads).
   final_.resize(nblocks + 1);
   final_[0] = 0;
   for (std::size_t b = 0; b < nblocks; ++b) final_[b + 1] = final_[b] + block_used_[b];
-  auto place = [&](std::size_t b, std::uint32_t* dst, std::size_t at) {
+  const std::size_t total = final_[nblocks];
+  auto offsets_of = [&](std::size_t b) {
+    const std::size_t last = std::min(n, (b + 1) * search_block);
+    auto running = static_cast<std::uint32_t>(final_[b]);
+    for (std::size_t i = b * search_block; i < last; ++i) out.offset[i + 1] = running += out.offset[i + 1];
+  };
+  // Copies block b's entries to dst + final_[b]: the region's part (those at `saved_from` and beyond were
+  // copied to saved before any block moved, see below), then the spill.
+  auto place = [&](std::size_t b, std::uint32_t* dst, std::size_t saved_from, const std::uint32_t* saved) {
     auto& spill = spill_[b];
     const std::size_t in_region = block_used_[b] - spill.size();
-    if (dst + at != out.index.data() + region_[b])
-      std::memmove(dst + at, out.index.data() + region_[b], in_region * sizeof(std::uint32_t));
-    std::copy(spill.begin(), spill.end(), dst + at + in_region);
+    const std::size_t src = region_[b], direct = std::min(in_region, saved_from > src ? saved_from - src : 0);
+    std::uint32_t* at = dst + final_[b];
+    if (at != out.index.data() + src && direct)
+      std::memmove(at, out.index.data() + src, direct * sizeof(std::uint32_t));
+    if (direct < in_region)
+      std::copy(saved + (src + direct - saved_from), saved + (src + in_region - saved_from), at + direct);
+    std::copy(spill.begin(), spill.end(), at + in_region);
     spill.clear();
   };
-  if (total <= out.index.size()) {
-    for (std::size_t b = nblocks; b-- > 0;)
-      if (final_[b] > region_[b]) place(b, out.index.data(), final_[b]);
-    for (std::size_t b = 0; b < nblocks; ++b)
-      if (final_[b] <= region_[b]) place(b, out.index.data(), final_[b]);
-  } else {
+  constexpr std::size_t none = std::numeric_limits<std::size_t>::max();
+  if (total > out.index.size()) {
+    // A list longer than its vector (more growth than all the margins together) is assembled in a new, exact
+    // vector: no block's entries overlap another's destination, so the blocks are copied in parallel.
     std::vector<std::uint32_t> grown;
     grown.reserve(total + total / 8);
     advise_huge_pages(grown.data(), grown.capacity() * sizeof(std::uint32_t));
     grown.resize(total);
-    for (std::size_t b = 0; b < nblocks; ++b) place(b, grown.data(), final_[b]);
+    par.for_range(nblocks, 1, [&](std::size_t b0, std::size_t b1) {
+      for (std::size_t b = b0; b < b1; ++b) {
+        place(b, grown.data(), none, nullptr);
+        offsets_of(b);
+      }
+    });
     out.index.swap(grown);
+    return;
+  }
+  // Close up the regions in place. When every block moves left (no block's entries start after its region:
+  // the margins covered the growth, the usual case), the blocks are shared out in `parts` runs of about equal
+  // entries, each run placed from its first block up as on one thread. A run's destination reaches below its
+  // own regions into the previous run's only over [final_ of its first block, region_ of it): those entries
+  // are copied aside first (`hazard_`, a few per cent of the list), and read from there, so no run writes
+  // what another has still to read. Otherwise (some block moves right) the main thread places the blocks:
+  // those that move right from the last one down, then those that move left from the first up, so no
+  // destination overlaps a source still to be read.
+  bool left = true;
+  for (std::size_t b = 0; b < nblocks && left; ++b) left = final_[b] <= region_[b];
+  const std::size_t parts = std::min<std::size_t>(static_cast<std::size_t>(par.threads()), nblocks);
+  if (left && parts > 1 && total >= parallel_close_up_from) {
+    run_start_.assign(parts + 1, nblocks);
+    run_start_[0] = 0;
+    for (std::size_t p = 1, b = 0; p < parts; ++p) {
+      while (b < nblocks && final_[b] * parts < total * p) ++b;
+      run_start_[p] = b;
+    }
+    // Each run's aside copy: [final_, region_) of its first block.
+    hazard_.clear();
+    hazard_at_.assign(parts + 1, 0);
+    for (std::size_t p = 1; p < parts; ++p) {
+      hazard_at_[p] = hazard_.size();
+      const std::size_t b = run_start_[p];
+      if (b < nblocks)
+        hazard_.insert(hazard_.end(), out.index.begin() + static_cast<std::ptrdiff_t>(final_[b]),
+                       out.index.begin() + static_cast<std::ptrdiff_t>(region_[b]));
+    }
+    par.for_range(parts, 1, [&](std::size_t p0, std::size_t p1) {
+      for (std::size_t p = p0; p < p1; ++p) {
+        // The next run's aside copy holds the entries at [final_ of its first block, region_ of it).
+        const bool last_run = p + 1 == parts || run_start_[p + 1] >= nblocks;
+        const std::size_t saved_from = last_run ? none : final_[run_start_[p + 1]];
+        const std::uint32_t* saved = last_run ? nullptr : hazard_.data() + hazard_at_[p + 1];
+        for (std::size_t b = run_start_[p]; b < run_start_[p + 1]; ++b) {
+          place(b, out.index.data(), saved_from, saved);
+          offsets_of(b);
+        }
+      }
+    });
+  } else {
+    for (std::size_t b = nblocks; b-- > 0;)
+      if (final_[b] > region_[b]) place(b, out.index.data(), none, nullptr);
+    for (std::size_t b = 0; b < nblocks; ++b)
+      if (final_[b] <= region_[b]) place(b, out.index.data(), none, nullptr);
+    for (std::size_t b = 0; b < nblocks; ++b) offsets_of(b);
   }
   out.index.resize(total);
 }
@@ -365,7 +457,8 @@ std::size_t neighbour_builder::held_bytes() const {
   };
   std::size_t b = grid(grid_) + grid(big_grid_) + grid(src_grid_) + cap(big_) + cap(big_rank_) + cap(extra_offset_) +
                   cap(extra_) + cap(big_x_) + cap(big_y_) + cap(scratch_) + cap(gx_) + cap(gy_) + cap(gh_) +
-                  cap(block_used_) + cap(region_) + cap(final_);
+                  cap(block_used_) + cap(region_) + cap(final_) + cap(run_start_) + cap(hazard_at_) +
+                  cap(hazard_) + cap(fill_run_) + cap(big_run_);
   for (const auto& v : big_hits_) b += cap(v);
   for (const auto& v : blocks_) b += cap(v);
   for (const auto& v : spill_) b += cap(v);
@@ -403,8 +496,18 @@ void neighbour_builder::find_big_pairs(engine::parallel& par, const point_cloud&
   const auto gstart = grid_.cell_start();
   // Each big target j walks the sources within κ·h_j of it (its own stencil) and keeps those whose own
   // stencil misses j but that pass the criterion: the pairs the sources' stencils cannot see.
-  par.for_range(nblk, 1, [&](std::size_t b0, std::size_t b1) {
-    for (std::size_t b = b0; b < b1; ++b) {
+  // Blocks shared out in runs of about equal walk (a big target's stencil has (2 R_j + 1)^2 cells, and R_j
+  // varies several-fold), so that OpenMP's static share is balanced too.
+  balanced_runs(nblk, fill_runs_per_thread * static_cast<std::size_t>(par.threads()), [&](std::size_t b) {
+    double cells = 0;
+    for (std::size_t k = b * big_block; k < std::min(nb, (b + 1) * big_block); ++k) {
+      const double r = std::ceil(static_cast<double>(support * skin_tgt * tgt.h[big_[k]] / sc));
+      cells += (2 * r + 1) * (2 * r + 1);
+    }
+    return cells;
+  }, big_run_);
+  par.for_range(big_run_.size() - 1, 1, [&](std::size_t r0, std::size_t r1) {
+    for (std::size_t b = big_run_[r0]; b < big_run_[r1]; ++b) {
       auto& hits = big_hits_[b];
       hits.clear();
       const std::size_t last = std::min(nb, (b + 1) * big_block);

@@ -92,6 +92,9 @@ class neighbour_builder {
   std::vector<std::vector<std::uint32_t>> blocks_, spill_;  // per block: one source's hits; overflow
   std::vector<std::vector<std::uint64_t>> keyed_;           // per block: one source's (key, row) to sort
   std::vector<std::size_t> block_used_, region_, final_;    // per block: entries; region start; final start
+  std::vector<std::size_t> fill_run_, big_run_;  // list fill, big targets' walk: first block of each run
+  std::vector<std::size_t> run_start_, hazard_at_;  // parallel close-up: each run's first block, aside copy
+  std::vector<std::uint32_t> hazard_;             // entries copied aside before the parallel close-up
   bool fresh_counts_ = false;                               // block_used_ holds a previous build's counts
   bool cached_ = false;
   std::uint64_t cached_epoch_ = 0;

@@ -293,25 +293,32 @@ TEST_CASE("big targets within one set: the vector walk lists what the scalar wal
 
 TEST_CASE("one builder reused while the lists grow and shrink gives the lists of a fresh builder") {
   // The builder writes each block into a region sized from its previous count and closes the regions up in
-  // place, spills included; only a list longer than its vector is assembled anew. Every build must
-  // equal, entry by entry and in order, what a fresh builder (which counts first) produces, and brute force.
-  auto par = engine::make_parallel(engine::backend_kind::openmp, test::test_threads());
-  systems::neighbour_builder reused;
-  engine::neighbour_list nl;
-  // Negative scales grow the first 700 sources' h by |scale| and shrink the others' by 0.9: some blocks
-  // outgrow their regions while the whole list still fits, so those are closed up in place with their spills.
-  for (double scale : {1.0, 1.6, 0.7, 2.5, 1.0, -1.3, -1.1, 1.0, -1.5}) {
-    CAPTURE(scale);
-    auto c = random_cloud(3000, 2, 0.004, 0.02, 11);
-    for (std::size_t i = 0; i < c.h.size(); ++i)
-      c.h[i] = static_cast<real>(c.h[i] * (scale > 0 ? scale : i < 700 ? -scale : 0.9));
-    reused.build(*par, c.view(), c.view(), search_criterion::symmetric, real(2), true, nl);
-    systems::neighbour_builder fresh;
-    engine::neighbour_list ref;
-    fresh.build(*par, c.view(), c.view(), search_criterion::symmetric, real(2), true, ref);
-    CHECK(nl.offset == ref.offset);
-    CHECK(nl.index == ref.index);
-    CHECK(listed(nl) == brute(c, c, search_criterion::symmetric, real(2), true));
+  // place, spills included (by all threads when every block moves left, its lower runs reading what the upper
+  // ones overwrite from a copy set aside first); only a list longer than its vector is assembled anew. Every
+  // build must equal, entry by entry and in order, what a fresh builder (which counts first) produces, and
+  // brute force, under every backend.
+  for (auto b : test::all_backends()) {
+    CAPTURE(engine::backend_name(b));
+    auto par = engine::make_parallel(b, test::test_threads());
+    systems::neighbour_builder reused;
+    engine::neighbour_list nl;
+    // Negative scales grow the first 700 sources' h by |scale| and shrink the others' by 0.9: some blocks
+    // outgrow their regions while the whole list still fits, so those are closed up in place with their
+    // spills. A build after a larger scale shrinks every block, so every block moves left (at 2 threads and
+    // from parallel_close_up_from entries, the parallel close-up with its aside copy).
+    for (double scale : {1.0, 1.6, 0.7, 2.5, 1.0, 0.9, 0.8, -1.3, -1.1, 1.0, -1.5, 0.95}) {
+      CAPTURE(scale);
+      auto c = random_cloud(3000, 2, 0.004, 0.02, 11);
+      for (std::size_t i = 0; i < c.h.size(); ++i)
+        c.h[i] = static_cast<real>(c.h[i] * (scale > 0 ? scale : i < 700 ? -scale : 0.9));
+      reused.build(*par, c.view(), c.view(), search_criterion::symmetric, real(2), true, nl);
+      systems::neighbour_builder fresh;
+      engine::neighbour_list ref;
+      fresh.build(*par, c.view(), c.view(), search_criterion::symmetric, real(2), true, ref);
+      CHECK(nl.offset == ref.offset);
+      CHECK(nl.index == ref.index);
+      CHECK(listed(nl) == brute(c, c, search_criterion::symmetric, real(2), true));
+    }
   }
 }
 
