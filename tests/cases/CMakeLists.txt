@@ -152,13 +152,13 @@ swsph_case_test(box_obstacle_bed_block box_obstacle/case_bed_block.toml LABEL va
 # The Malpasset dam break at 20 m over its real valley (cases/malpasset/README.md), 4000 s. The issue-13 goals
 # (maximum-surface MAE <= 2.5 m on the scale-model gauges S6-S14, arrival within 10 % on average) are met at
 # 10 m (malpasset_10m below: 2.33 m, 8.6 %), not at 20 m, so these two pin the 20 m figures measured on
-# 2026-12-24 (2.60 m and 13.5 % without splitting; 2.51 m and 10.1 % with it) with a small margin, to show a
+# 2026-12-24/25 (2.60 m and 13.5 % without splitting; 2.54 m and 10.2 % with it) with a small margin, to show a
 # regression; mass exact, no wall crossing, no lost water. About 10 minutes on one loaded core, so
 # `validation;long`.
 swsph_case_test(malpasset malpasset/case.toml LABEL validation long TIMEOUT 7200 CHECKS
   "model_gauges_max_surface_mae_m<2.7" "model_gauges_arrival_mean_relative_error<0.14" "wall_crossings<0.5"
   "lost_particles<0.5" "mass_relative_drift<1e-12")
-# The same with splitting in the valley (case_split.toml, 2400 s, 13 370 -> 61 910 particles; several times the
+# The same with splitting in the valley (case_split.toml, 2400 s, 13 370 -> 62 150 particles; several times the
 # cost of the case above).
 swsph_case_test(malpasset_split malpasset/case_split.toml LABEL validation long TIMEOUT 14400 CHECKS
   "model_gauges_max_surface_mae_m<2.6" "model_gauges_arrival_mean_relative_error<0.105" "wall_crossings<0.5"
