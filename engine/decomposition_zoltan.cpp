@@ -1,7 +1,7 @@
 /// \file decomposition_zoltan.cpp
-/// The decomposition over MPI, by Zoltan (Boman et al., "The Zoltan and Isorropia parallel toolkits for
-/// combinatorial scientific computing", Scientific Programming 20, 2012): HSFC (Hilbert space-filling curve,
-/// the curve cut into ranges of equal weight) or RCB (recursive coordinate bisection), with the cuts kept so
+/// The Hilbert-curve decomposition over MPI, by Zoltan (Boman et al., "The Zoltan and Isorropia parallel
+/// toolkits for combinatorial scientific computing", Scientific Programming 20, 2012): HSFC (Hilbert
+/// space-filling curve, the curve cut into ranges of equal weight), with the cuts kept so
 /// that any point or box can be assigned afterwards (Zoltan_LB_Point_PP_Assign, Zoltan_LB_Box_PP_Assign).
 /// The points are handed to Zoltan sorted by id, so the partition never depends on the caller's order, and
 /// every owner comes from the kept cuts, so a point on a cut has one owner whoever asks.
@@ -74,14 +74,13 @@ class zoltan_decomposition final : public decomposition {
     zz_ = Zoltan_Create(comm.native());
     if (!zz_) throw std::runtime_error("Zoltan_Create failed");
     set("DEBUG_LEVEL", "0");
-    set("LB_METHOD", method == decomposition_method::hilbert ? "HSFC" : "RCB");
+    set("LB_METHOD", "HSFC");
     set("NUM_GID_ENTRIES", "2");
     set("NUM_LID_ENTRIES", "1");
     set("OBJ_WEIGHT_DIM", "1");
     set("RETURN_LISTS", "NONE");   // owners come from the cuts (owner_of)
     set("KEEP_CUTS", "1");         // point and box assignment afterwards
     set("IMBALANCE_TOL", "1.02");
-    if (method == decomposition_method::bisection) set("RCB_RECTILINEAR_BLOCKS", "0");
     Zoltan_Set_Num_Obj_Fn(zz_, num_obj, &points_);
     Zoltan_Set_Obj_List_Fn(zz_, obj_list, &points_);
     Zoltan_Set_Num_Geom_Fn(zz_, num_geom, &points_);
@@ -162,6 +161,7 @@ class zoltan_decomposition final : public decomposition {
 std::unique_ptr<decomposition> make_decomposition(communicator& comm, int dim, decomposition_method method) {
   if (dim != 1 && dim != 2) throw std::invalid_argument("decomposition: dimension must be 1 or 2");
   if (comm.size() == 1) return make_single_part(method);
+  if (method == decomposition_method::bisection) return make_bisection(comm, dim);
   auto* mpi = dynamic_cast<mpi_communicator*>(&comm);
   if (!mpi) throw std::runtime_error("decomposition: more than one rank needs the MPI communicator");
   return std::make_unique<zoltan_decomposition>(*mpi, dim, method);

@@ -409,6 +409,11 @@ int run_case(run_options ro, engine::communicator& comm) {
          << ",\"particle_steps_per_second\":" << (wall > 0 ? static_cast<double>(particle_steps) / wall : 0.0)
          << ",\"fluid_particles\":" << sim.fluid_count() << (dist ? ",\"ranks\":" + std::to_string(comm.size()) : "")
          << balance_json
+         // Rows sent to another owner after the integration, over every rank (a cut through a lattice column
+         // sends rows across it by round-off).
+         << (dist ? ",\"migrated_rows\":" +
+                        std::to_string(static_cast<std::uint64_t>(sim.counter_total("migrated_rows")))
+                  : std::string())
          << ",\"completed\":" << (exit_code == 0 ? "true" : "false")
          << ",\"mass_conserved\":" << (conserved ? "true" : "false") << ",\"lost_particles\":" << gone.particles
          << ",\"lost_mass\":" << gone.mass << ",\"mass_balance_error\":" << worst_balance

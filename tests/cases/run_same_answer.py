@@ -3,7 +3,8 @@
 
 Usage: run_same_answer.py MPIEXEC SWSPH CASE OUT NP [--drop-table NAME]... [--append FILE]... [--set k=v]...
                           [--second-set k=v]... [--expect-rebalances THRESHOLD] [--expect-halo-extensions yes]
-                          [--expect-halo-kept yes]
+                          [--expect-halo-kept yes] [--expect-migrated-rows-at-most N]
+                          [--expect-halo-kept-steps-at-least K]
 
 With NP = 1 the second run is a plain one-rank run too, with the --second-set overrides (e.g. another cell-sort
 policy: the answer must not depend on the store's order either).
@@ -24,6 +25,9 @@ least once (run_summary.json: halo_extensions > 0; engine::extend_halo), so that
 With --expect-halo-kept yes the NP-rank run must have sent a kept halo again in some steps and chosen its rows
 again in others after the first (run_summary.json: halo_kept_steps > 0, halo_rebuilds > 1; mpi.halo_margin), so that
 the same answer covers both.
+With --expect-migrated-rows-at-most N the NP-rank run must have sent at most N rows to another owner over the run
+(run_summary.json: migrated_rows, summed over the ranks), and with --expect-halo-kept-steps-at-least K have sent
+its kept halo again in at least K builds (halo_kept_steps).
 Exit 0 when all agree, 1 with the first difference otherwise.
 """
 import csv
@@ -177,7 +181,9 @@ def main():
     args = sys.argv[1:]
     mpiexec, swsph, case, out, np_ = args[:5]
     drop, sets, extra, more = parse_case_options(args, 5, ("--second-set", "--expect-rebalances",
-                                                           "--expect-halo-extensions", "--expect-halo-kept"))
+                                                           "--expect-halo-extensions", "--expect-halo-kept",
+                                                           "--expect-migrated-rows-at-most",
+                                                           "--expect-halo-kept-steps-at-least"))
     second = [a for v in more["--second-set"] for a in ("--set", v)]
     expect_rebalances = float(more["--expect-rebalances"][-1]) if more["--expect-rebalances"] else None
     local_case = prepare_case(case, out, drop, extra)
@@ -216,6 +222,21 @@ def main():
             fail("the halo was not both kept and chosen again on %s ranks (run_summary.json: halo_kept_steps %r, "
                  "halo_rebuilds %r)" % (np_, kept, rebuilt))
         rebalanced += ", halo kept in %d builds, chosen in %d" % (kept, rebuilt)
+    if more["--expect-migrated-rows-at-most"]:
+        limit = int(more["--expect-migrated-rows-at-most"][-1])
+        with open(os.path.join(many, "run_summary.json")) as f:
+            migrated = json.load(f).get("migrated_rows")
+        if migrated is None or migrated > limit:
+            fail("%r rows migrated on %s ranks, more than %d (run_summary.json: migrated_rows)" % (migrated, np_, limit))
+        rebalanced += ", %d rows migrated" % migrated
+    if more["--expect-halo-kept-steps-at-least"]:
+        least = int(more["--expect-halo-kept-steps-at-least"][-1])
+        with open(os.path.join(many, "run_summary.json")) as f:
+            kept = json.load(f).get("halo_kept_steps", 0)
+        if kept < least:
+            fail("the halo was kept in %d builds on %s ranks, fewer than %d (run_summary.json: halo_kept_steps)"
+                 % (kept, np_, least))
+        rebalanced += ", halo kept in %d builds" % kept
     print("same answer on 1 and %s ranks%s: %d frames of %d particles bit for bit, mass balance byte for byte"
           % (np_, " (" + " ".join(second[1::2]) + ")" if second else "", frames, particles) + rebalanced)
 

@@ -129,6 +129,12 @@ swsph_same_answer_test(mpi_run_box_obstacle_np2 2 box_obstacle/case.toml --set t
                        --set time.output_times=[] --expect-halo-kept yes)
 swsph_same_answer_test(mpi_run_box_obstacle_rebuilt_np2 2 box_obstacle/case.toml --set time.end=0.06
                        --set time.output_times=[] --set mpi.halo_margin=0)
+# Bisection on the same case (123 lattice columns, the weighted median on column 62): the cut runs between two
+# columns (engine::place_bisection_cut), so no row lies on it and none crosses it by round-off; the halo is kept
+# in every build after the first (a cut through the column sent 106 rows across in 30 steps and kept no halo).
+swsph_same_answer_test(mpi_run_box_obstacle_bisection_np2 2 box_obstacle/case.toml --set time.end=0.06
+                       --set time.output_times=[] --set mpi.decomposition=bisection
+                       --expect-migrated-rows-at-most 0 --expect-halo-kept-steps-at-least 30)
 
 # Checkpoints over MPI (tests/cases/run_restart_same_answer.py): a run checkpointed at T1 on FIRST ranks and
 # restarted from it on each of the THEN rank counts to T2 gives the straight run's answer, every column of every

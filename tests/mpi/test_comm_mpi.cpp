@@ -1,10 +1,11 @@
 // Run under mpirun (2 and 4 ranks): proves the MPI communicator's collectives and reductions (the same bits on
-// every rank), the Zoltan decomposition (balanced parts, point and box assignment consistent with the
-// partition, independent of the order the points are given in) and a migration of particle rows to their
-// owners that keeps every particle exactly once; owners, halo destinations and crossing reaches by lattice cells
-// (engine/partition_cells.hpp) as each point's own queries; the load_balance system evening out a set its cuts
-// left uneven; a halo kept between steps holding every row a halo chosen afresh holds, with its owners' values,
-// through moves, reorderings and migrations.
+// every rank), the decompositions (Zoltan's Hilbert curve and the engine's bisection: balanced parts, point and
+// box assignment consistent with the partition, independent of the order the points are given in; bisection's
+// cuts between a lattice's columns and rows, whichever rank holds which point) and a migration of particle rows
+// to their owners that keeps every particle exactly once; owners, halo destinations and crossing reaches by
+// lattice cells (engine/partition_cells.hpp) as each point's own queries; the load_balance system evening out a
+// set its cuts left uneven; a halo kept between steps holding every row a halo chosen afresh holds, with its
+// owners' values, through moves, reorderings and migrations.
 #define DOCTEST_CONFIG_IMPLEMENT
 #include <doctest/doctest.h>
 
@@ -13,6 +14,7 @@
 #include <cstring>
 #include <map>
 #include <random>
+#include <sstream>
 
 #include "components/particle.hpp"
 #include "engine/comm.hpp"
@@ -139,6 +141,65 @@ TEST_CASE("the decomposition balances the weight and assigns points and boxes as
       const auto owner2 = d2->partition(q.x, q.y, q.w, q.id);
       for (std::size_t k = 0; k < perm.size(); ++k) CHECK(owner2[k] == owner[perm[k]]);
     }
+}
+
+TEST_CASE("bisection cuts a lattice between its columns and rows, whichever rank holds which point") {
+  // A lattice of 41 x 21 points at spacing 0.01 (coordinates off by a few ulps along each column and row, as
+  // after a set-up's arithmetic), whose weighted median lies on a column (and, for 4 ranks, on a row): no point
+  // may lie within a quarter of the spacing of a cut, so a point moved by less than that keeps its owner.
+  auto& c = *g_comm;
+  const double dx = 0.01;
+  const int nx = 41, ny = 21;
+  std::map<std::uint64_t, int> first;  // the owners by id of the first layout
+  for (int layout : {0, 1}) {  // which rank holds a point: by id modulo the ranks, or in blocks of ids
+    CAPTURE(layout);
+    points p;
+    const auto n = static_cast<std::uint64_t>(nx * ny);
+    for (std::uint64_t k = 0; k < n; ++k) {
+      const auto ranks = static_cast<std::uint64_t>(c.size());
+      const auto holder = layout == 0 ? k % ranks : k * ranks / n;
+      if (holder != static_cast<std::uint64_t>(c.rank())) continue;
+      const int i = static_cast<int>(k) % nx, j = static_cast<int>(k) / nx;
+      p.x.push_back(i * dx * (1 + 1e-15 * ((j * 7) % 5 - 2)));
+      p.y.push_back(j * dx * (1 + 1e-15 * ((i * 3) % 5 - 2)));
+      p.w.push_back(1);
+      p.id.push_back(k);
+    }
+    auto d = make_decomposition(c, 2, decomposition_method::bisection);
+    const auto owner = d->partition(p.x, p.y, p.w, p.id);
+    std::vector<double> mine(static_cast<std::size_t>(c.size()), 0.0);
+    for (std::size_t i = 0; i < owner.size(); ++i) {
+      mine[static_cast<std::size_t>(owner[i])] += 1;
+      for (const double ox : {-0.25 * dx, 0.25 * dx})
+        CHECK(d->owner_of(p.x[i] + ox, p.y[i]) == owner[i]);
+      for (const double oy : {-0.25 * dx, 0.25 * dx})
+        CHECK(d->owner_of(p.x[i], p.y[i] + oy) == owner[i]);
+    }
+    // Balanced to a column or row: no part more than 10 % above the mean.
+    double top = 0, total = 0;
+    for (int r = 0; r < c.size(); ++r) {
+      const double l = c.sum(mine[static_cast<std::size_t>(r)]);
+      total += l;
+      top = std::max(top, l);
+    }
+    CHECK(total == static_cast<double>(n));
+    CHECK(top / (total / c.size()) - 1 < 0.1);
+    // Every layout of the same points gives the same owners (gathered by id on every rank).
+    std::map<std::uint64_t, int> by_id;
+    for (std::size_t i = 0; i < owner.size(); ++i) by_id[p.id[i]] = owner[i];
+    std::string text;
+    for (const auto& [id, o] : by_id) text += std::to_string(id) + ':' + std::to_string(o) + ' ';
+    const auto all = c.all_gather_bytes(text);
+    std::map<std::uint64_t, int> now;
+    for (const auto& t : all) {
+      std::istringstream in(t);
+      std::string item;
+      while (in >> item) now[std::stoull(item.substr(0, item.find(':')))] = std::stoi(item.substr(item.find(':') + 1));
+    }
+    CHECK(now.size() == n);
+    if (layout == 0) first = now;
+    else CHECK(now == first);
+  }
 }
 
 TEST_CASE("a weighted partition moves the cut: heavy points get a rank of their own") {
