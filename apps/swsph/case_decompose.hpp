@@ -1,6 +1,6 @@
 #pragma once
 /// \file case_decompose.hpp
-/// `mpirun -np N swsph decompose CASE [--method hilbert|bisection] [--weight particles|neighbours] [--out DIR]
+/// `mpirun -np N swsph decompose CASE [--method bisection|hilbert] [--weight particles|neighbours] [--out DIR]
 /// [--check]`: the set-up of a case split among N ranks as a distributed run splits it. Every rank builds the
 /// case (the set-up is deterministic, so every rank builds the same particles), hands its share to the
 /// decomposition (Zoltan, engine/decomposition.hpp), migrates every fluid row to its owner, then copies to each
@@ -23,7 +23,7 @@ struct case_decompose_options {
   std::string case_path;
   std::string out_dir;  ///< default out/<case name>/decompose
   std::vector<std::string> overrides;
-  std::string method = "hilbert";
+  std::string method = "bisection";
   std::string weight = "particles";  ///< or "neighbours": each particle's fluid neighbour count + 1 (its pair cost)
   bool check = false;
   int threads = 1;

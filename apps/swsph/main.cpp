@@ -4,7 +4,7 @@
 ///   swsph info [--case CASE]   (build, backends, registered systems and plug-ins)
 ///   swsph info --keys          (every case-file table and key, Markdown: docs/case_reference.md)
 ///   swsph bench-search [--sizes 1e4,1e5,1e6] [--threads 1,2] [--backend openmp,tbb] [--out FILE]
-///   mpirun -np N swsph decompose CASE [--method hilbert|bisection] [--weight particles|neighbours] [--check]
+///   mpirun -np N swsph decompose CASE [--method bisection|hilbert] [--weight particles|neighbours] [--check]
 ///     (the case's set-up split among N ranks: owned particles, halos, bytes, times; apps/swsph/case_decompose.hpp)
 /// Under mpirun with more than one rank, `run` steps one part of the case per rank (rank 0 writes the outputs of
 /// the whole run, each rank its piece of the particle files; --checkpoint-every writes the one checkpoint of a
@@ -213,7 +213,7 @@ int main(int argc, char** argv) {
   auto* decompose = app.add_subcommand("decompose", "split a case's set-up among the MPI ranks: owned, halo, costs");
   apps::case_decompose_options dco;
   decompose->add_option("case", dco.case_path, "path to case.toml")->required();
-  decompose->add_option("--method", dco.method, "hilbert (space-filling curve) or bisection")->capture_default_str();
+  decompose->add_option("--method", dco.method, "bisection (straight cuts between the particles) or hilbert (space-filling curve)")->capture_default_str();
   decompose->add_option("--weight", dco.weight, "particles, or neighbours (pair cost)")->capture_default_str();
   decompose->add_flag("--check", dco.check, "verify every halo against the whole set (exit 3 if one is short)");
   decompose->add_option("--out", dco.out_dir, "write decompose.json here (default out/<case name>/decompose)");

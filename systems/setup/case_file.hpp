@@ -104,9 +104,9 @@
 ///   [mpi]        runs over several MPI ranks only (one rank ignores it): rebalance_every (steps, 20; 0 = never:
 ///                the set-up's partition is kept), rebalance_threshold (0.10: the fluid is repartitioned when
 ///                max/mean − 1 of the ranks' loads exceeds it), balance_by (particles | neighbours: each particle
-///                weighs 1, or 1 + its pair count; engine/load_balance.hpp), decomposition (hilbert |
-///                bisection: Zoltan's Hilbert space-filling curve or recursive coordinate bisection, for the
-///                set-up's partition and every rebalance), halo_margin (0.1: the halo's rows are chosen this
+///                weighs 1, or 1 + its pair count; engine/load_balance.hpp), decomposition (bisection |
+///                hilbert: recursive coordinate bisection with its cuts between the particles, or Zoltan's
+///                Hilbert space-filling curve, for the set-up's partition and every rebalance), halo_margin (0.1: the halo's rows are chosen this
 ///                fraction wider than the search's reach and sent again in the next steps while they still
 ///                cover it; 0: chosen every step; engine/halo_exchange.hpp)
 ///   [[gauge]]    name, x, y (2-D), measured (column in the reference file, default "<name>_m"): depth /
@@ -311,7 +311,7 @@ struct mpi_config {
   int rebalance_every = 20;            ///< measure the imbalance every N steps (0: never rebalance)
   double rebalance_threshold = 0.10;   ///< repartition when max/mean − 1 exceeds this
   std::string balance_by = "particles";  ///< particles | neighbours (1 + the pair count)
-  std::string decomposition = "hilbert";  ///< hilbert (Zoltan HSFC) | bisection (Zoltan RCB)
+  std::string decomposition = "bisection";  ///< bisection (engine::make_bisection) | hilbert (Zoltan HSFC)
   double halo_margin = 0.1;            ///< the halo chosen this fraction wider and kept between steps (0: rebuilt)
 };
 

@@ -205,7 +205,7 @@ void simulation::check_distributable() const {
 
 void simulation::partition_fluid() {
   // Every rank holds the whole set (the set-up is deterministic): each hands every size()-th particle to the
-  // partition (Zoltan's Hilbert curve or recursive bisection, mpi.decomposition, cut by particle count), which
+  // partition (recursive bisection or Zoltan's Hilbert curve, mpi.decomposition, cut by particle count), which
   // sends each to its owner. Rebalances (load_balance) cut again with the same method.
   auto& f = world_.set("fluid");
   const auto rank = static_cast<std::size_t>(comm_->rank()), ranks = static_cast<std::size_t>(comm_->size());

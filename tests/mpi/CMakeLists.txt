@@ -31,7 +31,7 @@ function(swsph_decompose_test name np case max_imbalance)
   set_tests_properties(${name} PROPERTIES ENVIRONMENT "${SWSPH_MPI_ENV}" LABELS mpi PROCESSORS 2 TIMEOUT 300)
 endfunction()
 swsph_decompose_test(mpi_decompose_dbdb_np2 2 dbdb 0.10)
-swsph_decompose_test(mpi_decompose_dbdb_np4_bisection 4 dbdb 0.10 --method;bisection)
+swsph_decompose_test(mpi_decompose_dbdb_np4_hilbert 4 dbdb 0.10 --method;hilbert)
 swsph_decompose_test(mpi_decompose_box_np3_neighbours 3 box_obstacle 0.10 --weight;neighbours)
 swsph_decompose_test(mpi_decompose_dam_break_1d_np2 2 dam_break_1d_dry 0.10)
 
@@ -77,13 +77,14 @@ swsph_same_answer_test(mpi_run_dbdb_split_merge_np4 4 dbdb/case.toml --append ${
 # Rebalancing (engine/load_balance.hpp), checked every 4 steps with a 5 % threshold so that the fluid is
 # repartitioned several times: a block of water sliding across the set-up's cut on 2 ranks (by particles;
 # tests/mpi/moving_block.toml, the imbalance grows by about 0.07 in 4 steps), and DBDB with splitting on 4
-# ranks (by neighbours: split daughters weighed by the mean); the block also cut by recursive bisection. The same answer as one rank, rebalances > 0, and
+# ranks (by neighbours: split daughters weighed by the mean); the block also cut by the Hilbert curve. The same
+# answer as one rank, rebalances > 0, and
 # every rebalance leaving an imbalance at most the threshold; the block's halo both kept between steps and chosen
 # again (after migrations and rebalances).
 swsph_same_answer_test(mpi_run_moving_block_rebalance_np2 2 ../tests/mpi/moving_block.toml
                        --set mpi.rebalance_every=4 --set mpi.rebalance_threshold=0.05 --expect-rebalances 0.05
                        --expect-halo-kept yes)
-swsph_same_answer_test(mpi_run_moving_block_bisection_np2 2 ../tests/mpi/moving_block.toml --set mpi.decomposition=bisection
+swsph_same_answer_test(mpi_run_moving_block_hilbert_np2 2 ../tests/mpi/moving_block.toml --set mpi.decomposition=hilbert
                        --set mpi.rebalance_every=4 --set mpi.rebalance_threshold=0.05 --expect-rebalances 0.05)
 swsph_same_answer_test(mpi_run_dbdb_rebalance_np4 4 dbdb/case.toml --set time.end=0.1 --set time.output_interval=0.05
                        --set mpi.rebalance_every=4 --set mpi.rebalance_threshold=0.05 --set mpi.balance_by=neighbours
@@ -123,15 +124,15 @@ swsph_same_answer_test(mpi_run_wide_channel_np2 2 ../tests/mpi/wide_channel.toml
 swsph_same_answer_test(mpi_run_wide_channel_np4 4 ../tests/mpi/wide_channel.toml --expect-halo-kept yes)
 # The box obstacle keeps its halo between steps (mpi.halo_margin 0.1, engine/halo_exchange.hpp: the rows chosen
 # 10 % wider, sent again while they cover, also across the cell sorts) and chooses it again when rows migrate or
-# the reach outgrows it: both are required here (run_summary.json). With mpi.halo_margin = 0 it is chosen every
-# step; the same answer either way.
+# the reach outgrows it: both are required here (run_summary.json; with the Hilbert curve: bisection's halo is
+# chosen once on this case, below). With mpi.halo_margin = 0 it is chosen every step; the same answer either way.
 swsph_same_answer_test(mpi_run_box_obstacle_np2 2 box_obstacle/case.toml --set time.end=0.06
-                       --set time.output_times=[] --expect-halo-kept yes)
+                       --set time.output_times=[] --set mpi.decomposition=hilbert --expect-halo-kept yes)
 swsph_same_answer_test(mpi_run_box_obstacle_rebuilt_np2 2 box_obstacle/case.toml --set time.end=0.06
                        --set time.output_times=[] --set mpi.halo_margin=0)
-# Bisection on the same case (123 lattice columns, the weighted median on column 62): the cut runs between two
-# columns (engine::place_bisection_cut), so no row lies on it and none crosses it by round-off; the halo is kept
-# in every build after the first (a cut through the column sent 106 rows across in 30 steps and kept no halo).
+# Bisection (the default) on the same case (123 lattice columns, the weighted median on column 62): the cut
+# runs between two columns (engine::place_bisection_cut), so no row lies on it and none crosses it by round-off;
+# the halo is kept in every build after the first (a cut through the column sent 106 rows across in 30 steps and kept no halo).
 swsph_same_answer_test(mpi_run_box_obstacle_bisection_np2 2 box_obstacle/case.toml --set time.end=0.06
                        --set time.output_times=[] --set mpi.decomposition=bisection
                        --expect-migrated-rows-at-most 0 --expect-halo-kept-steps-at-least 30)

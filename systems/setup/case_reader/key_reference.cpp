@@ -78,7 +78,7 @@ constexpr std::array keys{
   key_entry{"mpi", "rebalance_threshold", "number >= 0, 0.10", "repartition the fluid when max/mean − 1 of the ranks' loads exceeds this"},
   key_entry{"mpi", "balance_by", "particles | neighbours, particles", "a particle's load: 1, or 1 + its pair count in the last search"},
   key_entry{"mpi", "halo_margin", "number >= 0, 0.1", "choose the halo's rows this fraction wider than the search's reach and send the same rows again in the next steps while they still cover it (0: choose them every step)"},
-  key_entry{"mpi", "decomposition", "hilbert | bisection, hilbert", "how the plane is cut among the ranks (at set-up and every rebalance): Zoltan's Hilbert space-filling curve or recursive coordinate bisection"},
+  key_entry{"mpi", "decomposition", "bisection | hilbert, bisection", "how the plane is cut among the ranks (at set-up and every rebalance): recursive coordinate bisection, each cut in a gap between the particles (between a lattice's columns), or Zoltan's Hilbert space-filling curve"},
 
   key_entry{"fluid", "x", "[min, max] m", "rectangle: extent in x"},
   key_entry{"fluid", "y", "[min, max] m", "rectangle (2-D): extent in y"},
