@@ -136,6 +136,12 @@ swsph_same_answer_test(mpi_run_box_obstacle_rebuilt_np2 2 box_obstacle/case.toml
 swsph_same_answer_test(mpi_run_box_obstacle_bisection_np2 2 box_obstacle/case.toml --set time.end=0.06
                        --set time.output_times=[] --set mpi.decomposition=bisection
                        --expect-migrated-rows-at-most 0 --expect-halo-kept-steps-at-least 30)
+# The same to 0.3 s, cut again every 20 steps (threshold 0: 7 rebalances) while the water near the cut moves: the
+# new cuts too lie between columns, so still no row crosses one (Zoltan's RCB with AVERAGE_CUTS=1 and
+# RCB_RECTILINEAR_BLOCKS=1 put them inside the moving columns: 572 rows migrated, the halo chosen 82 times).
+swsph_same_answer_test(mpi_run_box_obstacle_bisection_rebalanced_np2 2 box_obstacle/case.toml --set time.end=0.3
+                       --set time.output_times=[] --set mpi.decomposition=bisection --set mpi.rebalance_every=20
+                       --set mpi.rebalance_threshold=0 --expect-rebalances 0.05 --expect-migrated-rows-at-most 0)
 
 # Checkpoints over MPI (tests/cases/run_restart_same_answer.py): a run checkpointed at T1 on FIRST ranks and
 # restarted from it on each of the THEN rank counts to T2 gives the straight run's answer, every column of every
