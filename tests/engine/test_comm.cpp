@@ -6,6 +6,8 @@
 #include <algorithm>
 #include <cmath>
 #include <random>
+#include <utility>
+#include <vector>
 
 #include "engine/comm.hpp"
 #include "engine/decomposition.hpp"
@@ -72,19 +74,26 @@ double left_of(const std::vector<double>& c, const std::vector<double>& w, doubl
     if (c[i] < cut) l += w[i];
   return l;
 }
+/// The sorted x coordinates (and unit weights) of `columns` columns of 21 points at spacing dx, the points of a
+/// column a few ulps apart (a set-up's round-off).
+std::pair<std::vector<double>, std::vector<double>> ulp_lattice(int columns, double dx) {
+  std::vector<double> c, w;
+  for (int i = 0; i < columns; ++i)
+    for (int j = 0; j < 21; ++j) {
+      c.push_back(i * dx * (1 + 1e-15 * ((j * 7) % 5 - 2)));
+      w.push_back(1);
+    }
+  std::sort(c.begin(), c.end());
+  return {c, w};
+}
+
 }  // namespace
 
 TEST_CASE("a bisection cut of a lattice runs between two columns, not through the median's column") {
   // 41 columns of 21 points at spacing 0.01, the x coordinates of a column a few ulps apart (a set-up's
   // round-off): the weighted median is a point of column 20, the old cut's place.
   const double dx = 0.01;
-  std::vector<double> c, w;
-  for (int i = 0; i < 41; ++i)
-    for (int j = 0; j < 21; ++j) {
-      c.push_back(i * dx * (1 + 1e-15 * ((j * 7) % 5 - 2)));
-      w.push_back(1);
-    }
-  std::sort(c.begin(), c.end());
+  const auto [c, w] = ulp_lattice(41, dx);
   const double median = c[c.size() / 2];
   CHECK(nearest(c, median) == 0);  // the median's coordinate is a point's
   const double spacing = std::sqrt(0.4 * 0.2 / static_cast<double>(c.size()));
@@ -101,13 +110,7 @@ TEST_CASE("a bisection cut of a lattice runs between two columns, not through th
   const double blind = place_bisection_cut(c, w, 0.5, 0);
   CHECK(nearest(c, blind) < 1e-12);
   // 81 columns (each 1.2 % of the points): between columns without a spacing too.
-  std::vector<double> c2, w2;
-  for (int i = 0; i < 81; ++i)
-    for (int j = 0; j < 21; ++j) {
-      c2.push_back(i * dx * (1 + 1e-15 * ((j * 7) % 5 - 2)));
-      w2.push_back(1);
-    }
-  std::sort(c2.begin(), c2.end());
+  const auto [c2, w2] = ulp_lattice(81, dx);
   CHECK(nearest(c2, place_bisection_cut(c2, w2, 0.5, 0)) == doctest::Approx(0.5 * dx));
 }
 
