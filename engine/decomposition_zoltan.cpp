@@ -64,8 +64,7 @@ void geom_multi(void* data, int, int num_lid, int num_obj, ZOLTAN_ID_PTR, ZOLTAN
 
 class zoltan_decomposition final : public decomposition {
  public:
-  zoltan_decomposition(mpi_communicator& comm, int dim, decomposition_method method)
-      : comm_(comm), dim_(dim), method_(method) {
+  zoltan_decomposition(mpi_communicator& comm, int dim) : comm_(comm), dim_(dim) {
     static const bool initialised = [] {
       float version = 0;
       return Zoltan_Initialize(0, nullptr, &version) == ZOLTAN_OK;
@@ -144,13 +143,12 @@ class zoltan_decomposition final : public decomposition {
     return parts;
   }
 
-  decomposition_method method() const override { return method_; }
+  decomposition_method method() const override { return decomposition_method::hilbert; }
   std::uint64_t partitions() const override { return partitions_; }
 
  private:
   mpi_communicator& comm_;
   int dim_;
-  decomposition_method method_;
   Zoltan_Struct* zz_ = nullptr;
   point_view points_;
   std::uint64_t partitions_ = 0;
@@ -164,7 +162,7 @@ std::unique_ptr<decomposition> make_decomposition(communicator& comm, int dim, d
   if (method == decomposition_method::bisection) return make_bisection(comm, dim);
   auto* mpi = dynamic_cast<mpi_communicator*>(&comm);
   if (!mpi) throw std::runtime_error("decomposition: more than one rank needs the MPI communicator");
-  return std::make_unique<zoltan_decomposition>(*mpi, dim, method);
+  return std::make_unique<zoltan_decomposition>(*mpi, dim);
 }
 
 }  // namespace swsph::engine
