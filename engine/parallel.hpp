@@ -6,7 +6,9 @@
 
 #include <algorithm>
 #include <cstddef>
+#include <cstdint>
 #include <functional>
+#include <span>
 #include <memory>
 #include <string>
 #include <string_view>
@@ -48,6 +50,65 @@ inline constexpr std::size_t particle_grain = 128;
 template <class F>
 void parallel_for(parallel& p, std::size_t n, F&& f) {
   p.for_range(n, particle_grain, [&](std::size_t b, std::size_t e) {
+    for (std::size_t i = b; i < e; ++i) f(i);
+  });
+}
+
+/// Runs per thread of the shares by cost below (OpenMP's static share gives each thread that many
+/// consecutive runs; TBB takes them as its chunks).
+inline constexpr std::size_t cost_runs_per_thread = 8;
+
+/// Cuts [0, n) into `runs` consecutive runs of about equal cost, item i costing (prefix[i + 1] − prefix[i]) +
+/// per_item (`prefix`: n + 1 non-decreasing running costs, e.g. a CSR list's offsets); first[r] .. first[r + 1]
+/// is run r (runs + 1 entries). Binary searches only: O(runs log n).
+inline void cost_runs(std::size_t n, std::span<const std::uint32_t> prefix, std::uint64_t per_item, std::size_t runs,
+                      std::vector<std::size_t>& first) {
+  first.assign(runs + 1, n);
+  first[0] = 0;
+  const std::uint64_t base = prefix[0];
+  auto cost_to = [&](std::size_t r) { return std::uint64_t(prefix[r]) - base + per_item * r; };
+  const std::uint64_t total = cost_to(n);
+  for (std::size_t k = 1; k < runs; ++k) {
+    const std::uint64_t target = total * k / runs;
+    std::size_t lo = first[k - 1], hi = n;  // the first r with cost_to(r) >= target
+    while (lo < hi) {
+      const std::size_t mid = lo + (hi - lo) / 2;
+      if (cost_to(mid) < target) lo = mid + 1;
+      else hi = mid;
+    }
+    first[k] = lo;
+  }
+}
+
+/// Calls g(run, begin, end) for the runs of about equal cost that cover [0, n) (cost_runs; at most
+/// cost_runs_per_thread runs a thread), in parallel; loops of fewer than 2·particle_grain items run as one run
+/// on the calling thread. For loops whose items differ in cost, such as a pair pass (a row costs its list's
+/// entries): a share by count leaves one thread waiting for the other where rows are dense (on DBDB at
+/// 0.005 m the rows split off at the end of the store, until the next cell sort). g sees every item once
+/// whatever the cut, so results that depend on the items only are the same for any backend and thread count.
+template <class G>
+std::size_t for_each_run_by_cost(parallel& p, std::size_t n, std::span<const std::uint32_t> prefix,
+                                 std::uint64_t per_item, G&& g) {
+  if (n == 0) return 0;
+  if (p.threads() == 1 || n < 2 * particle_grain) {
+    g(std::size_t(0), std::size_t(0), n);
+    return 1;
+  }
+  const std::size_t runs = cost_runs_per_thread * static_cast<std::size_t>(p.threads());
+  std::vector<std::size_t> cuts;
+  cost_runs(n, prefix, per_item, runs, cuts);
+  p.for_range(runs, 1, [&](std::size_t r0, std::size_t r1) {
+    for (std::size_t r = r0; r < r1; ++r)
+      if (cuts[r] < cuts[r + 1]) g(r, cuts[r], cuts[r + 1]);
+  });
+  return runs;
+}
+
+/// Calls f(i) for every i in [0, n), in parallel, shared out by cost (for_each_run_by_cost).
+template <class F>
+void parallel_for_by_cost(parallel& p, std::size_t n, std::span<const std::uint32_t> prefix, std::uint64_t per_item,
+                          F&& f) {
+  for_each_run_by_cost(p, n, prefix, per_item, [&](std::size_t, std::size_t b, std::size_t e) {
     for (std::size_t i = b; i < e; ++i) f(i);
   });
 }

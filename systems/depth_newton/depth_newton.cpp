@@ -200,9 +200,7 @@ void depth_newton::run(engine::step_context& ctx) {
     const tally t = with_kernel(st.kernel, [&](auto kern) {
       const real kappa = decltype(kern)::support;
       const engine::vreal lane([](auto l) { return static_cast<real>(l); });
-      return engine::parallel_reduce(
-          ctx.par(), count, tally{},
-          [&](std::size_t k) {
+      auto solve = [&](std::size_t k) {
             const std::size_t i = round == 0 ? k : todo[k];
             tally out;
             using engine::vreal;
@@ -292,11 +290,25 @@ void depth_newton::run(engine::step_context& ctx) {
             h[i] = h_i;
             out.outgrown = h_i > st.search_skin * hs[i];
             return out;
-          },
-          [](tally a, tally b) {
-            return tally{a.iterations + b.iterations, std::max(a.worst, b.worst), a.fallbacks + b.fallbacks,
-                         a.outgrown + b.outgrown};
+          };
+      auto combine = [](tally a, tally b) {
+        return tally{a.iterations + b.iterations, std::max(a.worst, b.worst), a.fallbacks + b.fallbacks,
+                     a.outgrown + b.outgrown};
+      };
+      if (round > 0) return engine::parallel_reduce(ctx.par(), count, tally{}, solve, combine);
+      // Round 0: every row, shared out by its pairs (as the pair passes; a row's Newton passes each read its
+      // list). The tallies are integers and maxima, so their sum over the runs is exact in any order.
+      std::vector<tally> part(engine::cost_runs_per_thread * static_cast<std::size_t>(ctx.par().threads()) + 1);
+      const std::span<const std::uint32_t> pairs_before(ff.offset.data(), count + 1);
+      const std::size_t runs = engine::for_each_run_by_cost(
+          ctx.par(), count, pairs_before, engine::lanes, [&](std::size_t r, std::size_t b, std::size_t e) {
+            tally acc;
+            for (std::size_t k = b; k < e; ++k) acc = combine(acc, solve(k));
+            part[r] = acc;
           });
+      tally all;
+      for (std::size_t r = 0; r < runs; ++r) all = combine(all, part[r]);
+      return all;
     });
     total.iterations += t.iterations;
     total.worst = std::max(total.worst, t.worst);

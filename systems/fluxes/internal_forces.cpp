@@ -84,7 +84,9 @@ void force_loop(engine::parallel& par, const fluid_view& f, const engine::neighb
   const real image_factor = 2 * st.h_over_dx;
   const real kappa2 = kappa * kappa;
   const std::uint32_t* index = ff.index.data();
-  engine::parallel_for(par, owned, [&](std::size_t i) SWSPH_SIMD_FLATTEN {
+  // Rows shared out by their pairs (a row costs its list's entries and about one block more).
+  const std::span<const std::uint32_t> pairs_before(ff.offset.data(), owned + 1);
+  engine::parallel_for_by_cost(par, owned, pairs_before, engine::lanes, [&](std::size_t i) SWSPH_SIMD_FLATTEN {
     using engine::vreal;
     using engine::select;
     const real hi = f.h[i], reach_i2 = kappa * kappa * hi * hi;

@@ -108,7 +108,10 @@ void gradients::run(engine::step_context& ctx) {
   const std::span<const real> V(vol);
   with_kernel(st.kernel, [&](auto kern) {
     const real kappa = decltype(kern)::support;
-    engine::parallel_for(ctx.par(), ctx.owned("fluid"), [&](std::size_t i) {  // owned rows (halo: neighbours)
+    // Owned rows (halo rows are neighbours), shared out by their pairs (internal_forces).
+    const std::size_t owned = ctx.owned("fluid");
+    const std::span<const std::uint32_t> pairs_before(ff.offset.data(), owned + 1);
+    engine::parallel_for_by_cost(ctx.par(), owned, pairs_before, engine::lanes, [&](std::size_t i) {
       const real reach2 = kappa * kappa * h[i] * h[i];
       matrix2 M = matrix2::Zero();
       real a = 0, sd[2] = {0, 0}, su[2] = {0, 0}, sv[2] = {0, 0}, sb[2] = {0, 0};
