@@ -16,6 +16,10 @@ namespace swsph::systems {
 
 /// 8 row indices as one vector.
 using rows8 = std::uint32_t __attribute__((vector_size(32)));
+/// The same at the alignment of a row index, for the store at the list's end. A typed store: through memcpy
+/// (a character-typed access to the compiler) each store could have changed any object, so the fill loop
+/// loaded its loop-invariant pointers and captures again after every candidate vector.
+using rows8_unaligned = std::uint32_t __attribute__((vector_size(32), aligned(4)));
 
 /// For every 8-bit mask m, the lanes of its set bits, lowest first (the other entries 0).
 struct pack_order_table {
@@ -38,7 +42,7 @@ inline std::uint32_t append_hits8(const std::uint32_t* rows, std::uint32_t bits,
   std::memcpy(&r, rows, sizeof r);
   std::memcpy(&perm, pack_order.lane[bits], sizeof perm);
   const rows8 packed = __builtin_shuffle(r, perm);
-  std::memcpy(out + count, &packed, sizeof packed);
+  *reinterpret_cast<rows8_unaligned*>(out + count) = packed;
   return count + static_cast<std::uint32_t>(std::popcount(bits));
 }
 
