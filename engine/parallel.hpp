@@ -80,6 +80,24 @@ inline void cost_runs(std::size_t n, std::span<const std::uint32_t> prefix, std:
   }
 }
 
+/// The same cut for costs given item by item: the items 0 .. n-1, item k costing cost(k), into at most `runs`
+/// contiguous runs of about equal cost, run r being items first[r] .. first[r+1]-1 (one pass over the items;
+/// the neighbour search shares its blocks out by their previous entries and its big targets by their
+/// stencils with it). How the work is shared out only, never what is computed.
+template <class Cost>
+void balanced_runs(std::size_t n, std::size_t runs, Cost&& cost, std::vector<std::size_t>& first) {
+  runs = std::min(runs, n);
+  first.assign(runs + 1, n);
+  first[0] = 0;
+  double all = 0;
+  for (std::size_t k = 0; k < n; ++k) all += cost(k);
+  double acc = 0;
+  for (std::size_t r = 1, k = 0; r < runs; ++r) {
+    while (k < n && acc < all * static_cast<double>(r) / static_cast<double>(runs)) acc += cost(k++);
+    first[r] = k;
+  }
+}
+
 /// Calls g(run, begin, end) for the runs of about equal cost that cover [0, n) (cost_runs; at most
 /// cost_runs_per_thread runs a thread), in parallel; loops of fewer than 2·particle_grain items run as one run
 /// on the calling thread. For loops whose items differ in cost, such as a pair pass (a row costs its list's

@@ -61,22 +61,6 @@ void advise_huge_pages(const void* p, std::size_t bytes) {
 #endif
 }
 
-/// Splits the items 0 .. n-1, item k costing cost(k), into at most `runs` contiguous runs of about equal
-/// cost: run r is items first[r] .. first[r+1]-1. (How the work is shared out only, never what is computed.)
-template <class Cost>
-void balanced_runs(std::size_t n, std::size_t runs, Cost&& cost, std::vector<std::size_t>& first) {
-  runs = std::min(runs, n);
-  first.assign(runs + 1, n);
-  first[0] = 0;
-  double all = 0;
-  for (std::size_t k = 0; k < n; ++k) all += cost(k);
-  double acc = 0;
-  for (std::size_t r = 1, k = 0; r < runs; ++r) {
-    while (k < n && acc < all * static_cast<double>(r) / static_cast<double>(runs)) acc += cost(k++);
-    first[r] = k;
-  }
-}
-
 real max_of(engine::parallel& par, std::span<const real> v) {
   return engine::parallel_reduce(
       par, v.size(), real(0), [&](std::size_t i) { return v[i]; }, [](real a, real b) { return std::max(a, b); });
@@ -245,10 +229,10 @@ void neighbour_builder::build(engine::parallel& par, const point_cloud& src, con
   // whichever thread takes it: the same list.
   auto share_out = [&](bool by_counts) {
     if (by_counts)
-      balanced_runs(nblocks, fill_runs_per_thread * static_cast<std::size_t>(par.threads()),
+      engine::balanced_runs(nblocks, fill_runs_per_thread * static_cast<std::size_t>(par.threads()),
                     [&](std::size_t b) { return static_cast<double>(block_used_[b] + 1); }, fill_run_);
     else
-      balanced_runs(nblocks, nblocks, [](std::size_t) { return 1.0; }, fill_run_);
+      engine::balanced_runs(nblocks, nblocks, [](std::size_t) { return 1.0; }, fill_run_);
   };
   auto fill = [&](bool counting) {
   par.for_range(fill_run_.size() - 1, 1, [&](std::size_t r0, std::size_t r1) {
@@ -498,7 +482,7 @@ void neighbour_builder::find_big_pairs(engine::parallel& par, const point_cloud&
   // stencil misses j but that pass the criterion: the pairs the sources' stencils cannot see.
   // Blocks shared out in runs of about equal walk (a big target's stencil has (2 R_j + 1)^2 cells, and R_j
   // varies several-fold), so that OpenMP's static share is balanced too.
-  balanced_runs(nblk, fill_runs_per_thread * static_cast<std::size_t>(par.threads()), [&](std::size_t b) {
+  engine::balanced_runs(nblk, fill_runs_per_thread * static_cast<std::size_t>(par.threads()), [&](std::size_t b) {
     double cells = 0;
     for (std::size_t k = b * big_block; k < std::min(nb, (b + 1) * big_block); ++k) {
       const double r = std::ceil(static_cast<double>(support * skin_tgt * tgt.h[big_[k]] / sc));

@@ -1,6 +1,6 @@
-// The shares by cost of engine/parallel.hpp: cost_runs cuts a running cost into runs of about equal cost, and
-// for_each_run_by_cost / parallel_for_by_cost visit every item exactly once, in whole runs, under every
-// backend at the thread count ctest sets (1 and 2).
+// The shares by cost of engine/parallel.hpp: cost_runs (and balanced_runs) cut a running cost into runs of about
+// equal cost, and for_each_run_by_cost / parallel_for_by_cost visit every item exactly once, in whole runs,
+// under every backend at the thread count ctest sets (1 and 2).
 #include <doctest/doctest.h>
 
 #include <cstdint>
@@ -44,6 +44,13 @@ TEST_CASE("cost_runs cuts a running cost into consecutive runs of about equal co
   // By count the first half of the items would hold a small part of the cost; here the dense tail gets more runs.
   CHECK(first[runs / 2] > n / 2);
 
+  SUBCASE("balanced_runs, given the costs item by item, cuts the same where the shares are whole") {
+    std::vector<std::size_t> by_item;
+    engine::balanced_runs(n, runs, [&](std::size_t k) { return static_cast<double>(prefix[k + 1] - prefix[k] + per_item); },
+                          by_item);
+    CHECK(total % runs == 0);
+    CHECK(by_item == first);
+  }
   SUBCASE("a prefix that starts above zero (the owned rows of a longer list) cuts the same") {
     auto shifted = prefix;
     for (auto& p : shifted) p += 1000;
