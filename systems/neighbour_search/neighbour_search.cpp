@@ -396,12 +396,8 @@ void neighbour_builder::build(engine::parallel& par, const point_cloud& src, con
   for (std::size_t b = 0; b < nblocks && left; ++b) left = final_[b] <= region_[b];
   const std::size_t parts = std::min<std::size_t>(static_cast<std::size_t>(par.threads()), nblocks);
   if (left && parts > 1 && total >= parallel_close_up_from) {
-    run_start_.assign(parts + 1, nblocks);
-    run_start_[0] = 0;
-    for (std::size_t p = 1, b = 0; p < parts; ++p) {
-      while (b < nblocks && final_[b] * parts < total * p) ++b;
-      run_start_[p] = b;
-    }
+    engine::balanced_runs(nblocks, parts, [&](std::size_t b) { return static_cast<double>(block_used_[b]); },
+                          run_start_);
     // Each run's aside copy: [final_, region_) of its first block.
     hazard_.clear();
     hazard_at_.assign(parts + 1, 0);
