@@ -87,6 +87,25 @@ SWSPH_SIMD_INLINE lane_block block_at(const std::uint32_t* index, std::uint32_t 
   return b;
 }
 
+/// Rows i0 .. i0 + count of a column (count ≤ lanes) as a vector, the lanes past count 0: a streaming pass
+/// over every row takes lane-width blocks with these two (the last block partly filled).
+SWSPH_SIMD_INLINE vreal load_rows(const real* column, std::size_t i0, std::size_t count) {
+  if (count == lanes) return vreal(column + i0, stdx::element_aligned);
+  real buf[lanes] = {};
+  std::copy_n(column + i0, count, buf);
+  return vreal(buf, stdx::element_aligned);
+}
+/// Stores lanes 0 .. count of v into rows i0 .. i0 + count of a column.
+SWSPH_SIMD_INLINE void store_rows(const vreal& v, real* column, std::size_t i0, std::size_t count) {
+  if (count == lanes) {
+    v.copy_to(column + i0, stdx::element_aligned);
+    return;
+  }
+  real buf[lanes];
+  v.copy_to(buf, stdx::element_aligned);
+  std::copy_n(buf, count, column + i0);
+}
+
 /// column[row[l]] in lane l.
 SWSPH_SIMD_INLINE vreal gather(std::span<const real> column, const lane_block& b) {
   return vreal([&](auto l) { return column[b.row[l]]; });

@@ -32,20 +32,31 @@
 #include <limits>
 
 #include "engine/real.hpp"
+#include "engine/simd.hpp"
 #include "systems/solver/solver_settings.hpp"
 
 namespace swsph::systems {
 
-/// h_cap above for a particle of reference h0 and reference depth d0.
+/// h_cap above for a particle of reference h0 and reference depth d0, for one particle (T = real) or a
+/// lane-width block of them (T = engine::vreal: the same operations lane by lane, so the same bits).
 /// (The case reader gives every run at least one of min_depth and h_cap_factor, so the cap is finite.)
-inline real smoothing_length_cap(const solver_settings& st, real h0, real d0) {
-  real cap = std::numeric_limits<real>::infinity();
+template <class T>
+SWSPH_SIMD_INLINE T smoothing_length_cap_of(const solver_settings& st, T h0, T d0) {
+  using std::sqrt;
+  T cap = std::numeric_limits<real>::infinity();
   if (st.min_depth > 0) {
-    const real ratio = d0 / st.min_depth;
-    cap = ratio > 1 ? h0 * (st.dim == 2 ? std::sqrt(ratio) : ratio) : h0;
+    const T ratio = d0 / st.min_depth;
+    cap = engine::select(ratio > 1, T(h0 * (st.dim == 2 ? sqrt(ratio) : ratio)), h0);
   }
-  if (st.h_cap_factor > 0) cap = std::min(cap, st.h_cap_factor * h0);
+  if (st.h_cap_factor > 0) {
+    const T f = st.h_cap_factor * h0;
+    cap = engine::select(f < cap, f, cap);  // std::min(cap, f)
+  }
   return cap;
+}
+/// h_cap of one particle.
+inline real smoothing_length_cap(const solver_settings& st, real h0, real d0) {
+  return smoothing_length_cap_of<real>(st, h0, d0);
 }
 
 /// The bound of a step: h_cap and, with a growth limit, g·h_start (h_start = max(h^n, h_pred)).
@@ -54,9 +65,17 @@ inline real smoothing_length_bound(const solver_settings& st, real h0, real d0, 
   return st.h_growth_limit > 0 ? std::min(cap, st.h_growth_limit * h_start) : cap;
 }
 
-/// The law's h for density ρ (ρ_ref = ρw d0); in 2-D a square root (exact rounding, no pow call).
+/// The law's h for density ρ (ρ_ref = ρw d0); in 2-D a square root (exact rounding, no pow call). For one
+/// particle or a block (as smoothing_length_cap_of; pow lane by lane).
+template <class T>
+SWSPH_SIMD_INLINE T law_smoothing_length_of(int dim, T h0, T rho_ref, T rho) {
+  using std::pow;
+  using std::sqrt;
+  return dim == 2 ? T(h0 * sqrt(rho_ref / rho)) : T(h0 * pow(rho_ref / rho, T(real(1) / static_cast<real>(dim))));
+}
+/// The law's h of one particle.
 inline real law_smoothing_length(int dim, real h0, real rho_ref, real rho) {
-  return dim == 2 ? h0 * std::sqrt(rho_ref / rho) : h0 * std::pow(rho_ref / rho, real(1) / static_cast<real>(dim));
+  return law_smoothing_length_of<real>(dim, h0, rho_ref, rho);
 }
 
 }  // namespace swsph::systems

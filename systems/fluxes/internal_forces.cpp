@@ -57,8 +57,10 @@ namespace {
 /// α (the super-Gaussian's negative lobe; scheme.md §9.5 [rec]) or a particle whose h sits at the cap
 /// (h no longer follows h(ρ), so ∂h/∂ρ = 0 — without this, two isolated thin particles close together get
 /// 1/Ω ~ 10² and are shot apart).
-inline real safe_alpha(real a, real rho, real dm, bool capped) {
-  return (a > real(1e-6) * dm * rho && !capped) ? a : dm * rho;
+/// For one particle (T = real, M = bool) or a lane-width block (T = engine::vreal, its mask).
+template <class T, class M>
+SWSPH_SIMD_INLINE T safe_alpha(T a, T rho, real dm, M capped) {
+  return engine::select(a > real(1e-6) * dm * rho && !capped, a, T(dm * rho));
 }
 
 struct fluid_view {
@@ -285,13 +287,22 @@ void internal_forces::run(engine::step_context& ctx) {
   // cap or the growth bound (smoothing_length_cap.hpp); at the cap itself also when h(ρ) lies just below it.
   const real dm = static_cast<real>(st.dim), near = 1 - real(1e-6);
   const auto d0 = ctx.read<reference_depth>("fluid");
-  engine::parallel_for(ctx.par(), n, [&](std::size_t i) {
-    if (need_wave) wave[i] = std::sqrt(st.gravity * f.d[i]) + std::sqrt(f.u[i] * f.u[i] + f.v[i] * f.v[i]);
-    const real hi = f.h[i];
-    const bool bounded = hi >= near * smoothing_length_cap(st, f.h0[i], d0[i]) ||
-                         hi < near * law_smoothing_length(st.dim, f.h0[i], st.water_density * d0[i], f.rho[i]);
-    pcoef[i] = dm / (safe_alpha(f.al[i], f.rho[i], dm, bounded) * f.rho[i]);
-    vol[i] = f.m[i] / f.rho[i];  // V_j = m_j/ρ_j of the continuity sum: the pair loop's division, once per row
+  // Lane-width blocks of rows (engine/simd.hpp): the same operations as row by row, so the same bits.
+  engine::parallel_for(ctx.par(), (n + engine::lanes - 1) / engine::lanes, [&](std::size_t blk) {
+    using engine::vreal;
+    const std::size_t i0 = blk * engine::lanes, count = std::min(engine::lanes, n - i0);
+    auto load = [&](std::span<const real> c) { return engine::load_rows(c.data(), i0, count); };
+    if (need_wave) {
+      const vreal u = load(f.u), v = load(f.v);
+      engine::store_rows(sqrt(st.gravity * load(f.d)) + sqrt(u * u + v * v), wave.data(), i0, count);
+    }
+    const vreal hi = load(f.h), h0 = load(f.h0), d0i = load(d0), rho = load(f.rho);
+    const auto bounded =
+        hi >= near * smoothing_length_cap_of(st, h0, d0i) ||
+        hi < near * law_smoothing_length_of(st.dim, h0, vreal(st.water_density * d0i), rho);
+    engine::store_rows(dm / (safe_alpha(load(f.al), rho, dm, bounded) * rho), pcoef.data(), i0, count);
+    // V_j = m_j/ρ_j of the continuity sum: the pair loop's division, once per row.
+    engine::store_rows(load(f.m) / rho, vol.data(), i0, count);
   });
   // Nothing reads the reconstruction without a stabiliser, so MUSCL is skipped there.
   const bool muscl = (choice_ ? choice_->muscl : st.muscl) && stabiliser != stabiliser_kind::none;

@@ -3,6 +3,7 @@
 
 #include "systems/integration/leapfrog.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include <spdlog/spdlog.h>
@@ -10,6 +11,7 @@
 #include "components/particle.hpp"
 #include "components/shallow_water.hpp"
 #include "engine/error.hpp"
+#include "engine/simd.hpp"
 #include "engine/step_context.hpp"
 #include "systems/boundaries/wall_grid.hpp"
 #include "systems/solver/solver_settings.hpp"
@@ -96,27 +98,48 @@ void leapfrog::run(engine::step_context& ctx) {
     std::size_t first;      // the first of them (n if none)
   };
   const std::size_t n = x.size();
+  // The kick and the drift, lane-width blocks at a time (engine/simd.hpp): the same operations in the same
+  // order as for one particle, so the same bits; std::pow is called lane by lane (the TS's pow).
+  const std::size_t blocks = (n + engine::lanes - 1) / engine::lanes;
+  engine::parallel_for(ctx.par(), blocks, [&](std::size_t blk) {
+    using engine::vreal;
+    const std::size_t i0 = blk * engine::lanes, count = std::min(engine::lanes, n - i0);
+    auto load = [&](const real* p) { return engine::load_rows(p, i0, count); };
+    auto store = [&](const vreal& a, real* p) { engine::store_rows(a, p, i0, count); };
+    vreal hu_ = load(hu.data()), hv_ = load(hv.data());
+    const vreal ax_ = load(ax.data()), ay_ = load(ay.data());
+    vreal u_, v_;
+    if (implicit) {
+      const vreal un = load(u.data()), vn = load(v.data()), dn = load(d.data()), mn = load(nm.data());
+      // v² + u²: GCC contracts it as it did the scalar u² + v² (the same bits as the scalar form); std::max as a
+      // select, which keeps a NaN depth as it does.
+      const vreal dc = engine::select(dn < dmin, vreal(dmin), dn);
+      const vreal k = g * mn * mn * sqrt(vn * vn + un * un) / pow(dc, vreal(real(4) / 3));
+      const vreal kick_k = 1 + kick * k, half_k = 1 + real(0.5) * dt * k;
+      hu_ = (hu_ + kick * ax_) / kick_k;
+      hv_ = (hv_ + kick * ay_) / kick_k;
+      u_ = (hu_ + real(0.5) * dt * ax_) / half_k;
+      v_ = (hv_ + real(0.5) * dt * ay_) / half_k;
+    } else {
+      hu_ += kick * ax_;
+      hv_ += kick * ay_;
+      u_ = hu_ + real(0.5) * dt * ax_;
+      v_ = hv_ + real(0.5) * dt * ay_;
+    }
+    const vreal xn = load(x.data()), yn = load(y.data());
+    store(hu_, hu.data());
+    store(hv_, hv.data());
+    store(u_, u.data());
+    store(v_, v.data());
+    store(xn, x0.data());
+    store(yn, y0.data());
+    store(xn + dt * hu_, x.data());
+    store(yn + dt * hv_, y.data());
+  });
+  // The checks, particle by particle: a non-finite state, and the drift's wall guard.
   const outcome r = engine::parallel_reduce(
       ctx.par(), n, outcome{n, 0, n},
       [&](std::size_t i) {
-        if (implicit) {
-          const real k = g * nm[i] * nm[i] * std::sqrt(u[i] * u[i] + v[i] * v[i]) /
-                         std::pow(std::max(d[i], dmin), real(4) / 3);
-          const real kick_k = 1 + kick * k, half_k = 1 + real(0.5) * dt * k;
-          hu[i] = (hu[i] + kick * ax[i]) / kick_k;
-          hv[i] = (hv[i] + kick * ay[i]) / kick_k;
-          u[i] = (hu[i] + real(0.5) * dt * ax[i]) / half_k;
-          v[i] = (hv[i] + real(0.5) * dt * ay[i]) / half_k;
-        } else {
-          hu[i] += kick * ax[i];
-          hv[i] += kick * ay[i];
-          u[i] = hu[i] + real(0.5) * dt * ax[i];
-          v[i] = hv[i] + real(0.5) * dt * ay[i];
-        }
-        x0[i] = x[i];
-        y0[i] = y[i];
-        x[i] += dt * hu[i];
-        y[i] += dt * hv[i];
         const bool ok = std::isfinite(x[i]) && std::isfinite(y[i]) && std::isfinite(u[i]) && std::isfinite(v[i]);
         if (!ok) return outcome{i, 0, n};
         if (grid) {
