@@ -5,15 +5,42 @@
 /// atomics). No limit on neighbours per particle.
 
 #include <cstdint>
+#include <memory>
+#include <new>
 #include <span>
+#include <type_traits>
+#include <utility>
 #include <vector>
 
 namespace swsph::engine {
 
+/// std::allocator, except that a value-less construct (what resize does to the new elements) leaves them
+/// default-initialised: for integers, unwritten. The neighbour search writes every entry of a list before
+/// anything reads it, so its growth is not zero-filled first (a fresh list of 1.5e6 entries was a 6 MB memset
+/// on one thread before the fill, whose threads now touch its pages first).
+template <class T>
+struct default_init_allocator : std::allocator<T> {
+  template <class U>
+  struct rebind {
+    using other = default_init_allocator<U>;
+  };
+  default_init_allocator() = default;
+  template <class U>
+  default_init_allocator(const default_init_allocator<U>&) noexcept {}
+  template <class U>
+  void construct(U* p) noexcept(std::is_nothrow_default_constructible_v<U>) {
+    ::new (static_cast<void*>(p)) U;
+  }
+  template <class U, class... A>
+  void construct(U* p, A&&... a) {
+    ::new (static_cast<void*>(p)) U(std::forward<A>(a)...);
+  }
+};
+
 /// CSR neighbour list from a source set to a target set.
 struct neighbour_list {
   std::vector<std::uint32_t> offset;  ///< size = sources + 1
-  std::vector<std::uint32_t> index;   ///< target rows
+  std::vector<std::uint32_t, default_init_allocator<std::uint32_t>> index;  ///< target rows (growth not zero-filled)
 
   /// Source particles covered.
   std::size_t sources() const { return offset.empty() ? 0 : offset.size() - 1; }

@@ -202,7 +202,7 @@ void neighbour_builder::build(engine::parallel& par, const point_cloud& src, con
     // capacity (at 1e6 particles a transient of both buffers, 100 B per particle of peak resident memory).
     const std::size_t need = region_[nblocks];
     if (out.index.capacity() < need) {
-      std::vector<std::uint32_t>().swap(out.index);
+      decltype(out.index)().swap(out.index);
       out.index.reserve(need + need / 8);
       advise_huge_pages(out.index.data(), out.index.capacity() * sizeof(std::uint32_t));
     }
@@ -371,7 +371,7 @@ void neighbour_builder::build(engine::parallel& par, const point_cloud& src, con
   if (total > out.index.size()) {
     // A list longer than its vector (more growth than all the margins together) is assembled in a new, exact
     // vector: no block's entries overlap another's destination, so the blocks are copied in parallel.
-    std::vector<std::uint32_t> grown;
+    decltype(out.index) grown;
     grown.reserve(total + total / 8);
     advise_huge_pages(grown.data(), grown.capacity() * sizeof(std::uint32_t));
     grown.resize(total);
