@@ -4,8 +4,6 @@
 #include "systems/cell_sort/cell_sort.hpp"
 
 #include <algorithm>
-#include <span>
-#include <vector>
 
 #include "components/particle.hpp"
 #include "engine/binary_io.hpp"
@@ -25,15 +23,6 @@ void cell_sort::declare(engine::access& a) const {
 void cell_sort::attach(engine::world& w) {
   if (!w.has(engine::scratch_resource)) w.emplace<engine::scratch>(engine::scratch_resource);
 }
-
-namespace {
-/// v = src, with a quarter of headroom when v must grow: the baseline follows a set that grows by a few rows a
-/// step (splitting), and an exact assign reallocated both baselines every such step (fresh pages each time).
-void keep_copy(std::vector<real>& v, std::span<const real> src) {
-  if (v.capacity() < src.size()) v.reserve(src.size() + src.size() / 4);
-  v.assign(src.begin(), src.end());
-}
-}  // namespace
 
 void cell_sort::run(engine::step_context& ctx) {
   using namespace components;
@@ -58,8 +47,8 @@ void cell_sort::run(engine::step_context& ctx) {
       if (!due) {
         // Rows moved: the displacement baseline restarts from here.
         st.epoch = store.epoch();
-        keep_copy(st.x0, x);
-        keep_copy(st.y0, y);
+        st.x0.assign(x.begin(), x.end());
+        st.y0.assign(y.begin(), y.end());
       }
     }
     ++st.steps_since;
@@ -102,8 +91,8 @@ void cell_sort::run(engine::step_context& ctx) {
     st.epoch = store.epoch();
     st.steps_since = 0;
     st.next_id = store.next_id();
-    keep_copy(st.x0, x);
-    keep_copy(st.y0, y);
+    st.x0.assign(x.begin(), x.end());
+    st.y0.assign(y.begin(), y.end());
     ++sorts_[k];
     ctx.report("cell_sorts", 1.0);
   }
