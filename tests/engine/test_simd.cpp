@@ -41,3 +41,20 @@ TEST_CASE("a lane block holds the list's entries and pads the tail with the sour
     CHECK(real(g[l]) == column[row]);
   }
 }
+
+TEST_CASE("load_rows reads a block of rows and zero-pads a partial one; store_rows writes only its rows") {
+  const std::size_t n = engine::lanes + 3;
+  std::vector<real> column(n);
+  for (std::size_t k = 0; k < n; ++k) column[k] = real(1) + static_cast<real>(k);
+  const vreal full = engine::load_rows(column.data(), 0, engine::lanes);
+  const vreal part = engine::load_rows(column.data(), engine::lanes, 3);
+  for (std::size_t l = 0; l < engine::lanes; ++l) {
+    CHECK(real(full[l]) == column[l]);
+    CHECK(real(part[l]) == (l < 3 ? column[engine::lanes + l] : real(0)));
+  }
+  std::vector<real> out(n + 1, real(-7));  // one row beyond the partial block must stay untouched
+  engine::store_rows(full * 2, out.data(), 0, engine::lanes);
+  engine::store_rows(part * 2, out.data(), engine::lanes, 3);
+  for (std::size_t k = 0; k < n; ++k) CHECK(out[k] == 2 * column[k]);
+  CHECK(out[n] == real(-7));
+}

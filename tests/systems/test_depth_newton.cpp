@@ -14,6 +14,7 @@
 #include <algorithm>
 #include <cmath>
 #include <set>
+#include <utility>
 #include <vector>
 
 #include "components/neighbours.hpp"
@@ -428,6 +429,30 @@ TEST_CASE("the smoothing-length cap follows the density law down to min_depth") 
     const real floor4 = st.water_density * real(10) * std::pow(spacing, dim) *
                         k.w(0, systems::smoothing_length_cap(st, h0, 10), dim) / st.water_density;
     CHECK(floor4 > real(0.01) * 10);
+  }
+}
+
+TEST_CASE("the cap and the h law give the same bits for a lane block as for each particle") {
+  // internal_forces evaluates them a lane-width block at a time (engine/simd.hpp); depth_newton one particle at
+  // a time: a bounded particle must be the same particle for both.
+  using engine::vreal;
+  for (int dim : {1, 2}) {
+    CAPTURE(dim);
+    auto st = settings(dim);
+    for (auto [min_depth, factor] : {std::pair<real, real>{real(1e-3), 0}, {0, real(4)}, {real(0.02), real(3)}}) {
+      st.min_depth = min_depth;
+      st.h_cap_factor = factor;
+      const vreal h0([](auto l) { return real(0.006) * (1 + real(0.1) * static_cast<real>(l)); });
+      const vreal d0([](auto l) { return real(0.004) * std::pow(real(3), static_cast<real>(l)); });  // 0.004 .. 8.7 m
+      const vreal rho([](auto l) { return real(40) + real(731) * static_cast<real>(l); });
+      const vreal cap = systems::smoothing_length_cap_of(st, h0, d0);
+      const vreal law = systems::law_smoothing_length_of(dim, h0, vreal(st.water_density * d0), rho);
+      for (std::size_t l = 0; l < engine::lanes; ++l) {
+        CHECK(real(cap[l]) == systems::smoothing_length_cap(st, real(h0[l]), real(d0[l])));
+        CHECK(real(law[l]) == systems::law_smoothing_length(dim, real(h0[l]), st.water_density * real(d0[l]),
+                                                             real(rho[l])));
+      }
+    }
   }
 }
 
