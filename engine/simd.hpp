@@ -21,6 +21,7 @@
 #include <cstdint>
 #include <span>
 
+#include "engine/parallel.hpp"
 #include "engine/real.hpp"
 
 /// Forces inlining of the small SIMD helpers and evaluators: GCC otherwise keeps some of them out of line and
@@ -104,6 +105,16 @@ SWSPH_SIMD_INLINE void store_rows(const vreal& v, real* column, std::size_t i0, 
   real buf[lanes];
   v.copy_to(buf, stdx::element_aligned);
   std::copy_n(buf, count, column + i0);
+}
+
+/// Calls f(i0, count) for the lane-width blocks of rows [i0, i0 + count) that cover [0, n) (count = lanes but in
+/// the last block), in parallel: a pass over every row a vector at a time, with load_rows and store_rows.
+template <class F>
+void parallel_for_row_blocks(parallel& p, std::size_t n, F&& f) {
+  parallel_for(p, (n + lanes - 1) / lanes, [&](std::size_t b) {
+    const std::size_t i0 = b * lanes;
+    f(i0, std::min(lanes, n - i0));
+  });
 }
 
 /// column[row[l]] in lane l.

@@ -288,9 +288,8 @@ void internal_forces::run(engine::step_context& ctx) {
   const real dm = static_cast<real>(st.dim), near = 1 - real(1e-6);
   const auto d0 = ctx.read<reference_depth>("fluid");
   // Lane-width blocks of rows (engine/simd.hpp): the same operations as row by row, so the same bits.
-  engine::parallel_for(ctx.par(), (n + engine::lanes - 1) / engine::lanes, [&](std::size_t blk) {
+  engine::parallel_for_row_blocks(ctx.par(), n, [&](std::size_t i0, std::size_t count) {
     using engine::vreal;
-    const std::size_t i0 = blk * engine::lanes, count = std::min(engine::lanes, n - i0);
     auto load = [&](std::span<const real> c) { return engine::load_rows(c.data(), i0, count); };
     if (need_wave) {
       const vreal u = load(f.u), v = load(f.v);

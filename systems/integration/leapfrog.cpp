@@ -100,10 +100,8 @@ void leapfrog::run(engine::step_context& ctx) {
   const std::size_t n = x.size();
   // The kick and the drift, lane-width blocks at a time (engine/simd.hpp): the same operations in the same
   // order as for one particle, so the same bits; std::pow is called lane by lane (the TS's pow).
-  const std::size_t blocks = (n + engine::lanes - 1) / engine::lanes;
-  engine::parallel_for(ctx.par(), blocks, [&](std::size_t blk) {
+  engine::parallel_for_row_blocks(ctx.par(), n, [&](std::size_t i0, std::size_t count) {
     using engine::vreal;
-    const std::size_t i0 = blk * engine::lanes, count = std::min(engine::lanes, n - i0);
     auto load = [&](const real* p) { return engine::load_rows(p, i0, count); };
     auto store = [&](const vreal& a, real* p) { engine::store_rows(a, p, i0, count); };
     vreal hu_ = load(hu.data()), hv_ = load(hv.data());

@@ -196,10 +196,11 @@ void neighbour_builder::build(engine::parallel& par, const point_cloud& src, con
       const std::size_t prev = block_used_[b];
       region_[b + 1] = region_[b] + prev + prev / region_margin + 64;
     }
-    // Only growth is zero-filled: the list keeps its size (and capacity) from the last build. A list that
-    // must grow is freed first and allocated anew with 1/8 of headroom (untouched, so not resident until
-    // used): its entries are about to be overwritten, and growing it in place would copy them and double its
-    // capacity (at 1e6 particles a transient of both buffers, 100 B per particle of peak resident memory).
+    // The list keeps its size (and capacity) from the last build, and its growth is not zero-filled
+    // (neighbour_list.hpp): every entry is written below before it is read. A list that must grow is freed
+    // first and allocated anew with 1/8 of headroom (untouched, so not resident until used): its entries are
+    // about to be overwritten, and growing it in place would copy them and double its capacity (at 1e6
+    // particles a transient of both buffers, 100 B per particle of peak resident memory).
     const std::size_t need = region_[nblocks];
     if (out.index.capacity() < need) {
       decltype(out.index)().swap(out.index);
