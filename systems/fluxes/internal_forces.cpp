@@ -57,10 +57,10 @@ namespace {
 /// α (the super-Gaussian's negative lobe; scheme.md §9.5 [rec]) or a particle whose h sits at the cap
 /// (h no longer follows h(ρ), so ∂h/∂ρ = 0 — without this, two isolated thin particles close together get
 /// 1/Ω ~ 10² and are shot apart).
-/// For one particle (T = real, M = bool) or a lane-width block (T = engine::vreal, its mask).
-template <class T, class M>
-SWSPH_SIMD_INLINE T safe_alpha(T a, T rho, real dm, M capped) {
-  return engine::select(a > real(1e-6) * dm * rho && !capped, a, T(dm * rho));
+/// For a lane-width block of particles (the per-row factors below).
+SWSPH_SIMD_INLINE engine::vreal safe_alpha(const engine::vreal& a, const engine::vreal& rho, real dm,
+                                           const engine::vmask& capped) {
+  return engine::select(a > real(1e-6) * dm * rho && !capped, a, engine::vreal(dm * rho));
 }
 
 struct fluid_view {
