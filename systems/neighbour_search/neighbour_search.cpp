@@ -135,6 +135,19 @@ void neighbour_builder::build(engine::parallel& par, const point_cloud& src, con
     cached_ = static_target_epoch != nullptr;
     cached_epoch_ = static_target_epoch ? *static_target_epoch : 0;
     cached_cell_ = cell;
+    // A cached grid's summed cell counts (occupied_), so that a source whose cells hold no target skips them.
+    occupied_.clear();
+    if (cached_) {
+      const auto gs = grid_.cell_start();
+      const auto w = static_cast<std::size_t>(grid_.nx()) + 1, rows = static_cast<std::size_t>(grid_.ny()) + 1;
+      occupied_.assign(w * rows, 0);
+      for (std::size_t cy = 1; cy < rows; ++cy)
+        for (std::size_t cx = 1; cx < w; ++cx) {
+          const std::size_t cell_id = (cy - 1) * (w - 1) + (cx - 1);
+          occupied_[cy * w + cx] = (gs[cell_id + 1] - gs[cell_id]) + occupied_[(cy - 1) * w + cx] +
+                                   occupied_[cy * w + cx - 1] - occupied_[(cy - 1) * w + cx - 1];
+        }
+    }
   }
   const real c = grid_.cell_size();
 
@@ -235,6 +248,9 @@ void neighbour_builder::build(engine::parallel& par, const point_cloud& src, con
     else
       engine::balanced_runs(nblocks, nblocks, [](std::size_t) { return 1.0; }, fill_run_);
   };
+  // Against a cached (static) grid under the source's h, each source reads the cells its own disk reaches:
+  // those lists are put in index order, so which cells are read does not change them.
+  const bool tight = !occupied_.empty() && crit == search_criterion::source_h;
   auto fill = [&](bool counting) {
   par.for_range(fill_run_.size() - 1, 1, [&](std::size_t r0, std::size_t r1) {
     for (std::size_t b = fill_run_[r0]; b < fill_run_[r1]; ++b) {
@@ -250,11 +266,31 @@ void neighbour_builder::build(engine::parallel& par, const point_cloud& src, con
         std::uint32_t count = 0;
         // The stencil's rows of cells, a vector of candidates at a time: the hits are appended without a
         // branch (each candidate is written, the count advances by its hit), in the grid's order.
-        const auto [cx, cy] = grid_.cell_of(xi, yi);
-        const long xa = std::max(0L, cx - R), xb = std::min<long>(nx - 1, cx + R);
-        const long ya = std::max(0L, cy - R), yb = std::min<long>(ny - 1, cy + R);
+        long xa, xb, ya, yb;
+        if (tight) {
+          // The cells the source's disk reaches (a cached grid's cells may be far coarser than the support),
+          // with a margin for the rounding of the coordinates and of r².
+          const real reach = support * hi * (1 + real(1e-6)) +
+                             8 * std::numeric_limits<real>::epsilon() * (std::abs(xi) + std::abs(yi) + support * hi);
+          const auto [ax, ay] = grid_.cell_of(xi - reach, yi - reach);
+          const auto [bx, by] = grid_.cell_of(xi + reach, yi + reach);
+          xa = std::max(0L, ax), xb = std::min<long>(nx - 1, bx);
+          ya = std::max(0L, ay), yb = std::min<long>(ny - 1, by);
+        } else {
+          const auto [cx, cy] = grid_.cell_of(xi, yi);
+          xa = std::max(0L, cx - R), xb = std::min<long>(nx - 1, cx + R);
+          ya = std::max(0L, cy - R), yb = std::min<long>(ny - 1, cy + R);
+        }
+        // Cells without a target (a cached grid: most fluid sources against the walls) are skipped whole:
+        // the targets in [xa, xb] × [ya, yb] from the summed counts.
+        const bool none_near = !occupied_.empty() && xa <= xb && ya <= yb && [&] {
+          const auto w = static_cast<std::size_t>(nx) + 1;
+          const auto y0 = static_cast<std::size_t>(ya) * w, y1 = static_cast<std::size_t>(yb + 1) * w;
+          const auto x0 = static_cast<std::size_t>(xa), x1 = static_cast<std::size_t>(xb + 1);
+          return occupied_[y1 + x1] - occupied_[y0 + x1] - occupied_[y1 + x0] + occupied_[y0 + x0] == 0;
+        }();
         const vreal vxi = xi, vyi = yi, vhi = hi;
-        for (long row = ya; !order.empty() && xa <= xb && row <= yb; ++row) {
+        for (long row = ya; !none_near && !order.empty() && xa <= xb && row <= yb; ++row) {
           const std::uint32_t kb = start[static_cast<std::size_t>(row * nx + xa)];
           const std::uint32_t ke = start[static_cast<std::size_t>(row * nx + xb + 1)];
           // (room for a whole vector of 8 beyond the hits: append_hits8 writes 8 entries)
@@ -439,7 +475,7 @@ std::size_t neighbour_builder::held_bytes() const {
   std::size_t b = grid(grid_) + grid(big_grid_) + grid(src_grid_) + cap(big_) + cap(big_rank_) + cap(extra_offset_) +
                   cap(extra_) + cap(big_x_) + cap(big_y_) + cap(scratch_) + cap(gx_) + cap(gy_) + cap(gh_) +
                   cap(block_used_) + cap(region_) + cap(final_) + cap(run_start_) + cap(hazard_at_) +
-                  cap(hazard_) + cap(fill_run_) + cap(big_run_);
+                  cap(hazard_) + cap(fill_run_) + cap(big_run_) + cap(occupied_);
   for (const auto& v : big_hits_) b += cap(v);
   for (const auto& v : blocks_) b += cap(v);
   for (const auto& v : spill_) b += cap(v);

@@ -95,6 +95,9 @@ class neighbour_builder {
   std::vector<std::size_t> fill_run_, big_run_;  // list fill, big targets' walk: first block of each run
   std::vector<std::size_t> run_start_, hazard_at_;  // parallel close-up: each run's first block, aside copy
   std::vector<std::uint32_t> hazard_;             // entries copied aside before the parallel close-up
+  // A cached (static) target grid's summed cell counts: occupied_[y (nx+1) + x] targets in the cells [0, x) ×
+  // [0, y), so a source whose stencil holds no target (most fluid against the walls) skips its rows.
+  std::vector<std::uint32_t> occupied_;
   bool fresh_counts_ = false;                               // block_used_ holds a previous build's counts
   bool cached_ = false;
   std::uint64_t cached_epoch_ = 0;
