@@ -4,6 +4,7 @@
 #include "systems/depth_newton/depth_newton.hpp"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 
 #include "components/neighbours.hpp"
@@ -84,8 +85,25 @@ void grow_lists(std::span<const std::uint32_t> grown, std::span<const real> x, s
     if (j < owned && !engine::listed(ff, j, i)) adds.emplace_back(j, i);  // a halo row's owner adds its side
   };
   if (grown.size() <= patch_limit) {
-    for (auto i : grown)
-      for (std::uint32_t j = 0; j < n; ++j) test(i, skin * hs[i], j);
+    // Every row a candidate, a vector at a time: the vector test only lets through the rows that may pass
+    // (a bound 1e-9 wider, so that no rounding or contraction of r² can drop a pair), which `test` decides.
+    using engine::vreal;
+    const real loose = s2 * (1 + real(1e-9));
+    for (auto i : grown) {
+      const real hi = skin * hs[i];
+      const vreal xi = x[i], yi = y[i], vhi = hi;
+      std::uint32_t j0 = 0;
+      for (; j0 + engine::lanes <= n; j0 += static_cast<std::uint32_t>(engine::lanes)) {
+        vreal xj, yj, hj;
+        xj.copy_from(x.data() + j0, stdx::element_aligned);
+        yj.copy_from(y.data() + j0, stdx::element_aligned);
+        hj.copy_from(hs.data() + j0, stdx::element_aligned);
+        const vreal dx = xi - xj, dy = yi - yj, hm = engine::vmax(vhi, skin * hj);
+        for (std::uint32_t bits = engine::lane_bits(dx * dx + dy * dy < loose * hm * hm); bits; bits &= bits - 1)
+          test(i, hi, j0 + static_cast<std::uint32_t>(std::countr_zero(bits)));
+      }
+      for (; j0 < n; ++j0) test(i, hi, j0);
+    }
   } else {
     real widest = 0;
     for (std::size_t j = 0; j < n; ++j) widest = std::max(widest, hs[j]);
@@ -96,7 +114,7 @@ void grow_lists(std::span<const std::uint32_t> grown, std::span<const real> x, s
   for (const auto& pair : adds) touched.push_back(pair.first);
   std::sort(touched.begin(), touched.end());
   touched.erase(std::unique(touched.begin(), touched.end()), touched.end());
-  engine::add_pairs(ff, adds);
+  engine::add_pairs(ff, adds, &par);
   if (!ids.empty()) engine::sort_by_key(ff, std::span<const std::uint32_t>(touched), ids);  // canonical order
   auto one_way = [&](engine::neighbour_list& nl, std::span<const real> tx, std::span<const real> ty) {
     adds.clear();
@@ -107,7 +125,7 @@ void grow_lists(std::span<const std::uint32_t> grown, std::span<const real> x, s
         if (dx * dx + dy * dy < s2 * hi * hi && !engine::listed(nl, i, j)) adds.emplace_back(i, j);
       }
     }
-    engine::add_pairs(nl, adds);
+    engine::add_pairs(nl, adds, &par);
   };
   if (fv) one_way(*fv, vv.x, vv.y);
   if (fo) {
