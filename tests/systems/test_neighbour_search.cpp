@@ -5,7 +5,8 @@
 // reused as the lists grow and shrink writes the same lists, in the same order, as a fresh one; and that a
 // build taking its grid and coordinate copies from the work-array pool (engine/scratch.hpp) writes the same
 // lists and leaves those arrays in the pool, not in the builder; and that the big targets' vector walk within
-// one set lists the same pairs, in the same order, as the scalar walk.
+// one set lists the same pairs, in the same order, as the scalar walk; and that against a static target
+// grid far coarser than the supports (walls) the lists stay exact and in index order.
 #include <doctest/doctest.h>
 
 #include <algorithm>
@@ -144,6 +145,63 @@ TEST_CASE("one particle, zero particles, coincident particles") {
   twin.y = {2, 2, 2.5};
   twin.h = {0.1f, 0.1f, 0.1f};
   check_all(twin, twin, true);  // coincident distinct particles are neighbours
+}
+
+TEST_CASE("a static target grid far coarser than the supports (walls) gives exact lists, in index order") {
+  // Targets: a tank's walls, 1 200 points along a 26 x 12 perimeter and an inner wall, so the cached grid's
+  // cells are capped near 2 400 and come out far wider than the sources' supports; sources: a cloud over and
+  // beyond the tank (some outside the targets' box), some exactly one support from a wall point. Each source
+  // reads only the cells its disk reaches and skips cells without a target (neighbour_builder::build): the
+  // lists must still be the brute-force ones, with and without a skin, over rebuilds that reuse the grid.
+  cloud walls;
+  auto segment = [&](real x0, real y0, real x1, real y1, int m) {
+    for (int k = 0; k < m; ++k) {
+      const real t = static_cast<real>(k) / static_cast<real>(m);
+      walls.x.push_back(x0 + t * (x1 - x0));
+      walls.y.push_back(y0 + t * (y1 - y0));
+      walls.h.push_back(real(0.05));
+    }
+  };
+  segment(0, 0, 26, 0, 300);
+  segment(26, 0, 26, 12, 150);
+  segment(26, 12, 0, 12, 300);
+  segment(0, 12, 0, 0, 150);
+  segment(8, 0, 8, 12, 300);
+  cloud src = random_cloud(4000, 2, 0.02, 0.6, 21);
+  for (std::size_t i = 0; i < src.x.size(); ++i) {
+    src.x[i] = src.x[i] * real(7) - real(1.5);  // over [-1.5, 26.5] x [-1.5, 13.5]
+    src.y[i] = src.y[i] * real(15) - real(1.5);
+  }
+  for (std::size_t k = 0; k < walls.x.size(); k += 97) {  // one support (2 h) from a wall point, either side
+    for (const real f : {real(1) - real(1e-7), real(1), real(1) + real(1e-7)}) {
+      src.x.push_back(walls.x[k] + 2 * real(0.1) * f);
+      src.y.push_back(walls.y[k]);
+      src.h.push_back(real(0.1));
+    }
+  }
+  for (auto b : test::all_backends()) {
+    CAPTURE(engine::backend_name(b));
+    auto par = engine::make_parallel(b, test::test_threads());
+    for (auto c : {search_criterion::source_h, search_criterion::target_h}) {
+      CAPTURE(static_cast<int>(c));
+      systems::neighbour_builder nb;
+      engine::neighbour_list nl;
+      const std::uint64_t epoch = 1;
+      auto moved = src;
+      for (int round = 0; round < 3; ++round) {
+        const real skin = round == 1 ? real(1.05) : real(1);
+        nb.build(*par, moved.view(), walls.view(), c, real(2), false, nl, "walls", skin, 1, &epoch);
+        auto scaled = moved;
+        for (auto& hh : scaled.h) hh *= skin;
+        CHECK(listed(nl) == brute(scaled, walls, c, real(2), false));
+        for (std::uint32_t i = 0; i < nl.sources(); ++i) {
+          const auto row = nl.of(i);
+          CHECK(std::is_sorted(row.begin(), row.end()));
+        }
+        for (std::size_t i = 0; i < moved.x.size(); ++i) moved.x[i] += real(0.03);
+      }
+    }
+  }
 }
 
 TEST_CASE("the system writes every declared list") {
