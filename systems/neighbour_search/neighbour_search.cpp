@@ -254,7 +254,7 @@ void neighbour_builder::build(engine::parallel& par, const point_cloud& src, con
   auto fill = [&](bool counting) {
   par.for_range(fill_run_.size() - 1, 1, [&](std::size_t r0, std::size_t r1) {
     for (std::size_t b = fill_run_[r0]; b < fill_run_[r1]; ++b) {
-      auto& buf = blocks_[b];  // one source's hits
+      auto& buf = blocks_[b];  // one source's hits, where they do not go to the region directly
       auto& spill = spill_[b];
       const std::size_t cap = region_[b + 1] - region_[b];
       std::size_t used = 0;  // the block's entries so far (region, then spill)
@@ -290,11 +290,24 @@ void neighbour_builder::build(engine::parallel& par, const point_cloud& src, con
           return occupied_[y1 + x1] - occupied_[y0 + x1] - occupied_[y1 + x0] + occupied_[y0 + x0] == 0;
         }();
         const vreal vxi = xi, vyi = yi, vhi = hi;
+        // The hits go straight to the block's region while they fit there (its room left), else to buf, from
+        // where they are copied to the region or the spill below.
+        const std::size_t room = counting || !spill.empty() ? 0 : cap - used;
+        std::uint32_t* dst = room ? out.index.data() + region_[b] + used : buf.data();
+        bool direct = room != 0;
+        // Room for `need` entries in dst (the hits so far move to buf when the region has not that room).
+        auto make_room = [&](std::size_t need) {
+          if (direct && need <= room) return;
+          if (buf.size() < need) buf.resize(std::max<std::size_t>(2 * buf.size(), need + 256));
+          if (direct) std::copy(dst, dst + count, buf.data());
+          direct = false;
+          dst = buf.data();
+        };
         for (long row = ya; !none_near && !order.empty() && xa <= xb && row <= yb; ++row) {
           const std::uint32_t kb = start[static_cast<std::size_t>(row * nx + xa)];
           const std::uint32_t ke = start[static_cast<std::size_t>(row * nx + xb + 1)];
           // (room for a whole vector of 8 beyond the hits: append_hits8 writes 8 entries)
-          if (buf.size() < count + (ke - kb) + 8) buf.resize(std::max<std::size_t>(2 * buf.size(), count + (ke - kb) + 256));
+          make_room(count + (ke - kb) + 8);
           for (std::uint32_t k = kb; k < ke; k += static_cast<std::uint32_t>(engine::lanes)) {
             vreal gx, gy;
             gx.copy_from(gx_.data() + k, engine::stdx::element_aligned);
@@ -319,26 +332,26 @@ void neighbour_builder::build(engine::parallel& par, const point_cloud& src, con
                     const auto l = static_cast<std::uint32_t>(std::countr_zero(z));
                     if (order[k + l] == i) bits &= ~(std::uint32_t(1) << l);
                   }
-                count = append_hits8(order.data() + k, bits, buf.data(), count);
+                count = append_hits8(order.data() + k, bits, dst, count);
                 continue;
               }
             }
             if (same_set && engine::stdx::any_of(r2 == 0)) {
               for (; bits; bits &= bits - 1) {
                 const std::uint32_t j = order[k + static_cast<std::uint32_t>(std::countr_zero(bits))];
-                buf[count] = j;
+                dst[count] = j;
                 count += !(j == i);
               }
             } else {
-              for (; bits; bits &= bits - 1) buf[count++] = order[k + static_cast<std::uint32_t>(std::countr_zero(bits))];
+              for (; bits; bits &= bits - 1) dst[count++] = order[k + static_cast<std::uint32_t>(std::countr_zero(bits))];
             }
           }
         }
         if (!big_.empty()) {
           // Big targets outside the stencil just searched, found from their side before (extra pairs).
           const std::uint32_t eb = extra_offset_[i], ee = extra_offset_[i + 1];
-          if (buf.size() < count + (ee - eb)) buf.resize(std::max<std::size_t>(2 * buf.size(), count + (ee - eb) + 256));
-          for (std::uint32_t e = eb; e < ee; ++e) buf[count++] = extra_[e];
+          make_room(count + (ee - eb));
+          for (std::uint32_t e = eb; e < ee; ++e) dst[count++] = extra_[e];
         }
         // Lists against a static set are put in index order: their candidate order depends on the cached
         // grid (history), and a restarted run must sum in the same order as an uninterrupted one.
@@ -350,20 +363,22 @@ void neighbour_builder::build(engine::parallel& par, const point_cloud& src, con
           // Sorted as (key, row) packed in one word (ids and rows stay below 2^32): no indirection while sorting.
           auto& packed = keyed_[b];
           packed.resize(count);
-          for (std::uint32_t k = 0; k < count; ++k) packed[k] = (tgt.key[buf[k]] << 32) | buf[k];
+          for (std::uint32_t k = 0; k < count; ++k) packed[k] = (tgt.key[dst[k]] << 32) | dst[k];
           for (std::uint32_t k = 1; k < count; ++k) {  // insertion sort: the hits come in runs of rising ids
             const std::uint64_t v = packed[k];
             std::uint32_t m = k;
             for (; m > 0 && packed[m - 1] > v; --m) packed[m] = packed[m - 1];
             packed[m] = v;
           }
-          for (std::uint32_t k = 0; k < count; ++k) buf[k] = static_cast<std::uint32_t>(packed[k]);
+          for (std::uint32_t k = 0; k < count; ++k) dst[k] = static_cast<std::uint32_t>(packed[k]);
         } else if (static_target_epoch)
-          std::sort(buf.begin(), buf.begin() + count);
-        if (spill.empty() && used + count <= cap)
-          std::copy(buf.begin(), buf.begin() + count, out.index.begin() + static_cast<std::ptrdiff_t>(region_[b] + used));
-        else
-          spill.insert(spill.end(), buf.begin(), buf.begin() + count);
+          std::sort(dst, dst + count);
+        if (!direct) {  // (hits written to the region are in place)
+          if (spill.empty() && used + count <= cap)
+            std::copy(buf.begin(), buf.begin() + count, out.index.begin() + static_cast<std::ptrdiff_t>(region_[b] + used));
+          else
+            spill.insert(spill.end(), buf.begin(), buf.begin() + count);
+        }
         used += count;
         out.offset[i + 1] = count;
       }
