@@ -67,7 +67,7 @@ real max_of(engine::parallel& par, std::span<const real> v) {
 }
 }  // namespace
 
-/// The median of an evenly strided sample of at most 4096 values (deterministic; sizes cells only, so the
+/// The median of an evenly strided sample of fewer than 8192 values (deterministic; sizes cells only, so the
 /// sample needs no more precision, and the scratch stays small).
 real median_of(std::span<const real> v, std::vector<real>& scratch) {
   if (v.empty()) return 0;
@@ -79,10 +79,15 @@ real median_of(std::span<const real> v, std::vector<real>& scratch) {
   return *mid;
 }
 
+h_summary summarise_h(engine::parallel& par, std::span<const real> h, std::vector<real>& scratch) {
+  return {max_of(par, h), median_of(h, scratch)};
+}
+
 void neighbour_builder::build(engine::parallel& par, const point_cloud& src, const point_cloud& tgt,
                               search_criterion crit, real support, bool same_set, engine::neighbour_list& out,
                               const std::string& what, real skin_src, real skin_tgt,
-                              const std::uint64_t* static_target_epoch, engine::scratch* pool) {
+                              const std::uint64_t* static_target_epoch, engine::scratch* pool,
+                              const h_summary* src_h) {
   const std::size_t n = src.x.size();
   // A moving target's grid and copies are rebuilt every time: with a pool they are taken from its slots and
   // given back when this build ends (also by an exception), so no build holds them between calls.
@@ -115,14 +120,16 @@ void neighbour_builder::build(engine::parallel& par, const point_cloud& src, con
   const lease pooled(*this, static_target_epoch ? nullptr : pool);
   const bool uses_src_h = crit != search_criterion::target_h;
   const bool uses_tgt_h = crit != search_criterion::source_h;
-  const real hs_max = uses_src_h ? skin_src * max_of(par, src.h) : real(0);
-  const real ht_max = uses_tgt_h ? skin_tgt * max_of(par, tgt.h) : real(0);
+  const h_summary src_sum = uses_src_h ? (src_h ? *src_h : summarise_h(par, src.h, scratch_)) : h_summary{};
+  const bool tgt_is_src = tgt.h.data() == src.h.data() && tgt.h.size() == src.h.size();
+  const real hs_max = uses_src_h ? skin_src * src_sum.max : real(0);
+  const real ht_max = uses_tgt_h ? skin_tgt * (uses_src_h && tgt_is_src ? src_sum.max : max_of(par, tgt.h)) : real(0);
   // Cells sized from the typical h (the median, with a margin), not the largest: a few particles with a
   // large h (a wet/dry front) would otherwise make every cell, and every stencil, huge. Every source searches
   // at least min_reach cells each way, particles with a larger support a wider stencil; targets with a
   // support beyond min_reach cells ("big" targets) are found from a second, coarse grid, so the symmetric
   // criterion stays exact.
-  const real typical = uses_src_h ? skin_src * median_of(src.h, scratch_) : skin_tgt * median_of(tgt.h, scratch_);
+  const real typical = uses_src_h ? skin_src * src_sum.median : skin_tgt * median_of(tgt.h, scratch_);
   const real h_all = std::max(hs_max, ht_max);
   const real h_cell = typical > 0 ? std::min(h_all, cell_margin * typical) : h_all;
   const real cell = support * h_cell > 0 ? support * h_cell / static_cast<real>(min_reach) : real(1);
@@ -681,6 +688,9 @@ void neighbour_search::run(engine::step_context& ctx) {
   src = {all.x.first(owned), all.y.first(owned), all.h.first(owned)};
   std::size_t pairs = 0;
   auto& pool = ctx.write_resource<engine::scratch>(engine::scratch_resource);
+  std::vector<real> sample;  // median_of's strided sample (fewer than 8192 values)
+  sample.reserve(8192);
+  const h_summary src_h = summarise_h(ctx.par(), src.h, sample);  // one summary for every target's build
   for (std::size_t k = 0; k < targets_.size(); ++k) {
     const auto& t = targets_[k];
     point_cloud tgt{ctx.read<position_x>(t.set), ctx.read<position_y>(t.set), {}};
@@ -695,7 +705,7 @@ void neighbour_search::run(engine::step_context& ctx) {
     // Static sets (walls, bed) keep their grid between steps, cached by structural epoch.
     const std::uint64_t epoch = ctx.epoch(t.set);
     builders_[k].build(ctx.par(), src, tgt, t.criterion, support_, same, list, "set '" + t.set + "'", skin_, skin_t,
-                       same || t.moving ? nullptr : &epoch, &pool);
+                       same || t.moving ? nullptr : &epoch, &pool, &src_h);
     pairs += list.pairs();
   }
   if (skin_ != 1 && predict_dim_ == 0) {

@@ -57,10 +57,19 @@ struct point_cloud {
   std::span<const engine::particle_id_t> key = {};
 };
 
+/// The largest and the median h of a source set (the median of an evenly strided sample: median_of), as a
+/// build computes them; a caller building several lists from one source set computes them once.
+struct h_summary {
+  real max = 0, median = 0;
+};
+/// The summary of `h` (engine::parallel_reduce for the largest; deterministic).
+h_summary summarise_h(engine::parallel& par, std::span<const real> h, std::vector<real>& scratch);
+
 /// The reusable search kernel (also used directly by tests and the search benchmark).
 class neighbour_builder {
  public:
-  /// Builds `out` for sources `src` against targets `tgt`. `same_set` excludes i == j.
+  /// Builds `out` for sources `src` against targets `tgt`. `same_set` excludes i == j. `src_h`, when given, is
+  /// summarise_h of src.h (the same lists as without).
   /// `skin_src` / `skin_tgt` scale the source / target h in the criterion (lists that stay valid while h
   /// grows by that factor; 1 = exact). With `static_target_epoch` (a target set that does not move, e.g. bed
   /// or walls) the target grid is rebuilt only when that epoch or the cell size changes. With `pool`, a build
@@ -70,7 +79,7 @@ class neighbour_builder {
   void build(engine::parallel& par, const point_cloud& src, const point_cloud& tgt, search_criterion crit,
              real support, bool same_set, engine::neighbour_list& out, const std::string& what = "targets",
              real skin_src = 1, real skin_tgt = 1, const std::uint64_t* static_target_epoch = nullptr,
-             engine::scratch* pool = nullptr);
+             engine::scratch* pool = nullptr, const h_summary* src_h = nullptr);
   /// Bytes the builder holds between builds (its grids, copies and per-block buffers).
   std::size_t held_bytes() const;
 
