@@ -313,11 +313,18 @@ void depth_newton::run(engine::step_context& ctx) {
         return tally{a.iterations + b.iterations, std::max(a.worst, b.worst), a.fallbacks + b.fallbacks,
                      a.outgrown + b.outgrown};
       };
-      if (round > 0) return engine::parallel_reduce(ctx.par(), count, tally{}, solve, combine);
-      // Round 0: every row, shared out by its pairs (as the pair passes; a row's Newton passes each read its
-      // list). The tallies are integers and maxima, so their sum over the runs is exact in any order.
+      // Every row (round 0) or the rows to solve again, shared out by their pairs (as the pair passes; a row's
+      // Newton passes each read its list). The tallies are integers and maxima, so their sum over the runs is
+      // exact in any order.
       std::vector<tally> part(engine::cost_runs_per_thread * static_cast<std::size_t>(ctx.par().threads()) + 1);
-      const std::span<const std::uint32_t> pairs_before(ff.offset.data(), count + 1);
+      std::span<const std::uint32_t> pairs_before(ff.offset.data(), count + 1);
+      if (round > 0) {
+        todo_pairs_.resize(count + 1);
+        todo_pairs_[0] = 0;
+        for (std::size_t k = 0; k < count; ++k)
+          todo_pairs_[k + 1] = todo_pairs_[k] + (ff.offset[todo[k] + 1] - ff.offset[todo[k]]);
+        pairs_before = todo_pairs_;
+      }
       const std::size_t runs = engine::for_each_run_by_cost(
           ctx.par(), count, pairs_before, engine::lanes, [&](std::size_t r, std::size_t b, std::size_t e) {
             tally acc;

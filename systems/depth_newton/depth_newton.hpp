@@ -72,6 +72,7 @@ class depth_newton final : public engine::system {
   neighbour_builder ff_builder_, fv_builder_, fo_builder_;  // searches again when many outgrow (not canonical)
   engine::cell_grid grow_grid_;  // candidates of many outgrown particles (canonical order)
   std::vector<std::uint32_t> todo_;  // the particles solved again in a later round
+  std::vector<std::uint32_t> todo_pairs_;  // their running list lengths (how a later round is shared out)
 };
 
 }  // namespace swsph::systems
