@@ -18,7 +18,9 @@ add_library(swsph_systems STATIC
   integration/leapfrog.cpp
   kernels/kernels.cpp
   merging/particle_merging.cpp
-  neighbour_search/neighbour_search.cpp neighbour_search/halo_pair_completion.cpp
+  neighbour_search/neighbour_search.cpp
+  neighbour_search/big_target_pairs.cpp
+  neighbour_search/halo_pair_completion.cpp
   output/atomic_file.cpp
   output/column_access.cpp
   output/field_output.cpp
