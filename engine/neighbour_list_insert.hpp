@@ -43,8 +43,8 @@ inline void add_pairs(neighbour_list& nl, std::vector<std::pair<std::uint32_t, s
     }
   first.push_back(adds.size());
   const std::size_t groups = seg.size();
-  // Moves the entries [lo, hi) (hi ≤ hz: those below hz were copied to `aside`, from position `aside_at`)
-  // right by `by`, from the top down, then the additions of group k after them.
+  // Moves the entries [lo, hi) right by `by`: those from hz on in place, those below hz from `aside` (which
+  // holds the entries from position `aside_at` on), the upper ones first.
   auto move_range = [&](std::size_t lo, std::size_t hi, std::size_t by, std::size_t hz, const std::uint32_t* aside,
                         std::size_t aside_at) {
     const std::size_t split = std::clamp(hz, lo, hi);

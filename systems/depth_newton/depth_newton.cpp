@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <bit>
 #include <cmath>
+#include <limits>
 
 #include "components/neighbours.hpp"
 #include "components/particle.hpp"
@@ -86,9 +87,9 @@ void grow_lists(std::span<const std::uint32_t> grown, std::span<const real> x, s
   };
   if (grown.size() <= patch_limit) {
     // Every row a candidate, a vector at a time: the vector test only lets through the rows that may pass
-    // (a bound 1e-9 wider, so that no rounding or contraction of r² can drop a pair), which `test` decides.
+    // (a bound 64 ulps wider, so that no rounding or contraction of r² can drop a pair), which `test` decides.
     using engine::vreal;
-    const real loose = s2 * (1 + real(1e-9));
+    const real loose = s2 * (1 + 64 * std::numeric_limits<real>::epsilon());
     for (auto i : grown) {
       const real hi = skin * hs[i];
       const vreal xi = x[i], yi = y[i], vhi = hi;

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <bit>
 #include <cmath>
+#include <limits>
 
 #include "engine/simd.hpp"
 #include "systems/neighbour_search/neighbour_search.hpp"
@@ -32,7 +33,7 @@ void neighbour_builder::find_big_pairs(engine::parallel& par, const point_cloud&
   if (big_hits_.size() < nblk) big_hits_.resize(nblk);
   // Within one set under the symmetric criterion (the fluid-fluid lists), the walk reads the grid-ordered
   // copies gx_, gy_, gh_ (gh_ = the sources' scaled h there) a vector at a time: a candidate goes on to the
-  // exact test below only when it is near (r² within 1e-9 of the criterion's bound, a superset that no
+  // exact test below only when it is near (r² within 64 ulps of the criterion's bound, a superset that no
   // rounding or contraction of r² can shrink) and outside its own stencil (cells and reach computed by the
   // same operations as the exact test: floor((x − x0)/c), max(2, ceil(κ h_i / c))). Same pairs as the
   // scalar walk, which now only the sources that miss j reach (on DBDB the candidates near j are nearly all
@@ -86,7 +87,7 @@ void neighbour_builder::find_big_pairs(engine::parallel& par, const point_cloud&
         const long ya = std::max(0L, gcy - Rj), yb = std::min<long>(grid_.ny() - 1, gcy + Rj);
         const vreal vxj = tgt.x[j], vyj = tgt.y[j], vhj = hj, vjx = static_cast<real>(jx), vjy = static_cast<real>(jy);
         const vreal vx0 = grid_.x0(), vy0 = grid_.y0(), vinv = real(1) / c, vc = c, vmin = static_cast<real>(min_reach);
-        const real bound = s2 * (1 + real(1e-9));
+        const real bound = s2 * (1 + 64 * std::numeric_limits<real>::epsilon());
         for (long row = ya; xa <= xb && row <= yb; ++row) {
           const std::uint32_t kb = gstart[static_cast<std::size_t>(row * nx + xa)];
           const std::uint32_t ke = gstart[static_cast<std::size_t>(row * nx + xb + 1)];

@@ -556,9 +556,7 @@ void neighbour_search::run(engine::step_context& ctx) {
   src = {all.x.first(owned), all.y.first(owned), all.h.first(owned)};
   std::size_t pairs = 0;
   auto& pool = ctx.write_resource<engine::scratch>(engine::scratch_resource);
-  std::vector<real> sample;  // median_of's strided sample (fewer than 8192 values)
-  sample.reserve(8192);
-  const h_summary src_h = summarise_h(ctx.par(), src.h, sample);  // one summary for every target's build
+  const h_summary src_h = summarise_h(ctx.par(), src.h, sample_);  // one summary for every target's build
   for (std::size_t k = 0; k < targets_.size(); ++k) {
     const auto& t = targets_[k];
     point_cloud tgt{ctx.read<position_x>(t.set), ctx.read<position_y>(t.set), {}};

@@ -153,6 +153,7 @@ class neighbour_search final : public engine::system {
   int predict_dim_;
   bool canonical_;
   std::vector<neighbour_builder> builders_;
+  std::vector<real> sample_;  // summarise_h's strided sample of the source h (fewer than 8192 values)
 };
 
 }  // namespace swsph::systems
