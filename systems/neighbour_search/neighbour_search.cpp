@@ -253,7 +253,6 @@ void neighbour_builder::build(engine::parallel& par, const point_cloud& src, con
       for (std::size_t i = b * search_block; i < last; ++i) {
         const real xi = src.x[i], yi = src.y[i];
         const real hi = uses_src_h ? skin_src * src.h[i] : real(0);
-        const long R = uses_src_h ? std::max(min_reach, static_cast<long>(std::ceil(support * hi / c))) : min_reach;
         std::uint32_t count = 0;
         // The stencil's rows of cells, a vector of candidates at a time: the hits are appended without a
         // branch (each candidate is written, the count advances by its hit), in the grid's order.
@@ -268,6 +267,7 @@ void neighbour_builder::build(engine::parallel& par, const point_cloud& src, con
           xa = std::max(0L, ax), xb = std::min<long>(nx - 1, bx);
           ya = std::max(0L, ay), yb = std::min<long>(ny - 1, by);
         } else {
+          const long R = uses_src_h ? std::max(min_reach, static_cast<long>(std::ceil(support * hi / c))) : min_reach;
           const auto [cx, cy] = grid_.cell_of(xi, yi);
           xa = std::max(0L, cx - R), xb = std::min<long>(nx - 1, cx + R);
           ya = std::max(0L, cy - R), yb = std::min<long>(ny - 1, cy + R);
