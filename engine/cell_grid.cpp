@@ -7,6 +7,7 @@
 #include <limits>
 
 #include "engine/error.hpp"
+#include "engine/scratch.hpp"
 
 namespace swsph::engine {
 
@@ -60,7 +61,7 @@ void cell_grid::build(std::span<const real> x, std::span<const real> y, real min
     key_[i] = static_cast<std::uint32_t>(cy * nx_ + cx);
   });
   const std::size_t cells = static_cast<std::size_t>(nx_) * static_cast<std::size_t>(ny_);
-  start_.assign(cells + 1, 0);
+  assign_keeping_room(start_, cells + 1, std::uint32_t(0));  // (the cells follow the particles' bounding box)
   for (std::size_t i = 0; i < n; ++i) ++start_[key_[i] + 1];
   for (std::size_t c = 0; c < cells; ++c) start_[c + 1] += start_[c];
   order_.resize(n);

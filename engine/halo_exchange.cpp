@@ -11,6 +11,7 @@
 
 #include "engine/access.hpp"
 #include "engine/pipeline.hpp"
+#include "engine/scratch.hpp"
 #include "engine/step_context.hpp"
 #include "engine/world.hpp"
 
@@ -175,8 +176,8 @@ void halo_build::run(step_context& ctx) {
   auto& s = ctx.structural(set_);
   s.drop_halo();
   const auto x = s.column_data<real>(x_), y = s.column_data<real>(y_);
-  px_.assign(x.begin(), x.end());
-  py_.assign(y.begin(), y.end());
+  assign_keeping_room(px_, x);  // (every step, and the set grows: engine/scratch.hpp)
+  assign_keeping_room(py_, y);
   reach_of_.assign(s.size(), 0.0);
   reach_(ctx, reach_of_);
   const std::size_t owned = s.size();
@@ -261,8 +262,8 @@ void halo_migrate::run(step_context& ctx) {
   // Every row to the owner of its position (the partition's cuts are kept, so ownership is a function of the
   // position alone and every rank agrees on it).
   const auto x = s.column_data<real>(x_), y = s.column_data<real>(y_);
-  px_.assign(x.begin(), x.end());
-  py_.assign(y.begin(), y.end());
+  assign_keeping_room(px_, x);  // (every step, and the set grows: engine/scratch.hpp)
+  assign_keeping_room(py_, y);
   // (Cells of the last halo radius for the owner queries, the build's: any size gives the same owners.)
   if (follow_kept_halo(run, s)) {
     // A row sent to no other rank had its box of half-width R_b meet this rank's part only: within R_b of where

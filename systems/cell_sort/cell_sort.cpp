@@ -8,9 +8,19 @@
 #include "components/particle.hpp"
 #include "engine/binary_io.hpp"
 #include "engine/error.hpp"
+#include "engine/scratch.hpp"
 #include "engine/step_context.hpp"
 
 namespace swsph::systems {
+
+namespace {
+/// The displacement baseline: the coordinates at the last sort or structural change.
+template <class S>
+void keep_baseline(S& st, std::span<const real> x, std::span<const real> y) {
+  engine::assign_keeping_room(st.x0, x);
+  engine::assign_keeping_room(st.y0, y);
+}
+}  // namespace
 
 cell_sort::cell_sort(std::vector<std::string> sets, real support, cell_sort_policy policy)
     : sets_(std::move(sets)), support_(support), policy_(policy), state_(sets_.size()), sorts_(sets_.size(), 0) {}
@@ -47,8 +57,7 @@ void cell_sort::run(engine::step_context& ctx) {
       if (!due) {
         // Rows moved: the displacement baseline restarts from here.
         st.epoch = store.epoch();
-        st.x0.assign(x.begin(), x.end());
-        st.y0.assign(y.begin(), y.end());
+        keep_baseline(st, x, y);
       }
     }
     ++st.steps_since;
@@ -91,8 +100,7 @@ void cell_sort::run(engine::step_context& ctx) {
     st.epoch = store.epoch();
     st.steps_since = 0;
     st.next_id = store.next_id();
-    st.x0.assign(x.begin(), x.end());
-    st.y0.assign(y.begin(), y.end());
+    keep_baseline(st, x, y);
     ++sorts_[k];
     ctx.report("cell_sorts", 1.0);
   }

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <limits>
 
+#include "engine/scratch.hpp"
 #include "engine/simd.hpp"
 #include "systems/neighbour_search/neighbour_search.hpp"
 #include "systems/neighbour_search/search_tuning.hpp"
@@ -111,7 +112,7 @@ void neighbour_builder::find_big_pairs(engine::parallel& par, const point_cloud&
   });
   // Counting sort by source (blocks in order, offsets used as cursors and shifted back), then each source's
   // extras in the coarse grid's order: the order the earlier scan of the coarse grid from each source gave.
-  extra_offset_.assign(n + 1, 0);
+  engine::assign_keeping_room(extra_offset_, n + 1, std::uint32_t(0));  // (every step, as the set grows)
   for (std::size_t b = 0; b < nblk; ++b)
     for (const auto& [i, r] : big_hits_[b]) ++extra_offset_[i + 1];
   for (std::size_t i = 0; i < n; ++i) extra_offset_[i + 1] += extra_offset_[i];

@@ -1,10 +1,12 @@
 // Proves the work-array pool (engine/scratch.hpp): a slot keeps the capacity its last user left (a later
 // taker of the slot reuses the memory, nothing is allocated anew), a taken slot is empty until given back,
 // a scope's scratch_vector gives its vector back at the end of the scope (also by an exception), a second
-// taker of a taken slot gets a vector of its own, and bytes() counts what the slots hold.
+// taker of a taken slot gets a vector of its own, and bytes() counts what the slots hold; assign_keeping_room
+// keeps a per-step copy's storage while a set grows by a few rows a step.
 #include <doctest/doctest.h>
 
 #include <cstdint>
+#include <span>
 #include <stdexcept>
 #include <vector>
 
@@ -60,4 +62,40 @@ TEST_CASE("scratch_vector gives its vector back at the end of its scope") {
     CHECK(own.v.size() == 3);
   }
   CHECK(pool.take<real>(0).empty());
+}
+
+TEST_CASE("assign_keeping_room copies the values, keeps the storage where they fit and grows it by 1/8 more") {
+  std::vector<real> v;
+  std::vector<real> values(800);
+  for (std::size_t k = 0; k < values.size(); ++k) values[k] = real(0.5) * static_cast<real>(k);
+  engine::assign_keeping_room(v, values);
+  CHECK(v == values);
+  CHECK(v.capacity() >= 900);  // 800 + 800/8
+  const real* storage = v.data();
+  // A set grown by a few rows a step (splitting) fits in the room left: the same storage, no fresh pages.
+  for (std::size_t n = 801; n <= 900; n += 7) {
+    values.resize(n, real(-1));
+    engine::assign_keeping_room(v, std::span<const real>(values));
+    CHECK(v.data() == storage);
+    CHECK(v == values);
+  }
+  // Fewer values: the storage stays (a set that lost rows).
+  values.resize(10);
+  engine::assign_keeping_room(v, values);
+  CHECK(v.data() == storage);
+  CHECK(v == values);
+  // n copies of a value (a cell grid's starts as its bounding box grows): the same rule.
+  std::vector<std::uint32_t> starts;
+  engine::assign_keeping_room(starts, 1000, std::uint32_t(0));
+  CHECK(starts.size() == 1000);
+  CHECK(starts.capacity() >= 1125);
+  const std::uint32_t* cells = starts.data();
+  engine::assign_keeping_room(starts, 1100, std::uint32_t(7));
+  CHECK(starts.data() == cells);
+  CHECK(starts == std::vector<std::uint32_t>(1100, 7));
+  // Into doubles from a span of reals (the halo build's coordinates are doubles, the columns real).
+  std::vector<double> d;
+  engine::assign_keeping_room(d, std::span<const real>(values));
+  REQUIRE(d.size() == values.size());
+  for (std::size_t k = 0; k < d.size(); ++k) CHECK(d[k] == static_cast<double>(values[k]));
 }

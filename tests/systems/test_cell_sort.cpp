@@ -60,8 +60,10 @@ TEST_CASE("cell_sort re-sorts after a structural change only past new_fraction")
       s->prepare(p);
       s->run_step(w);
       CHECK(sort.sorts()[0] == 1);
-      // Between calls only the displacement baseline (x0, y0) is held: the sort's grid is freed.
-      CHECK(sort.held_bytes() == 2 * f.size() * sizeof(real));
+      // Between calls only the displacement baseline (x0, y0) is held, with 1/8 of room to grow into
+      // (engine::assign_keeping_room): the sort's grid is freed.
+      CHECK(sort.held_bytes() >= 2 * f.size() * sizeof(real));
+      CHECK(sort.held_bytes() <= 2 * (f.size() + f.size() / 8) * sizeof(real));
       add_particles(f, 5, rng);  // 0.5 % new rows
       s->run_step(w);
       CHECK(sort.sorts()[0] == (fraction > 0 ? 1u : 2u));
