@@ -178,7 +178,7 @@ void halo_build::run(step_context& ctx) {
   const auto x = s.column_data<real>(x_), y = s.column_data<real>(y_);
   assign_keeping_room(px_, x);  // (every step, and the set grows: engine/scratch.hpp)
   assign_keeping_room(py_, y);
-  reach_of_.assign(s.size(), 0.0);
+  assign_keeping_room(reach_of_, s.size(), 0.0);
   reach_(ctx, reach_of_);
   const std::size_t owned = s.size();
   // The kept halo, where it still holds on every rank (see the header): one gather of (holds here, U).

@@ -86,8 +86,8 @@ class scratch_vector {
   std::size_t slot_;
 };
 
-/// Where v cannot hold n elements, its storage is replaced by an empty one with room for n + n/8 (the old
-/// values are not kept: the callers below overwrite them all).
+/// Where v cannot hold n elements, its storage is replaced by an empty one with room for n + n/8. Its values
+/// are dropped, so this is for a caller that then assigns every element (the two below).
 template <class T>
 void reserve_with_room(std::vector<T>& v, std::size_t n) {
   if (v.capacity() >= n) return;
@@ -95,11 +95,11 @@ void reserve_with_room(std::vector<T>& v, std::size_t n) {
   grown.reserve(n + n / 8);
   v.swap(grown);
 }
-/// v = values (a sized range), keeping v's storage where it fits and growing it by 1/8 more than needed where not. For
-/// per-step copies of a set that grows a few rows a step (splitting): `assign` reallocates to the exact
-/// size, so each step's copy went to fresh, unfaulted pages (measured: cell_sort's displacement baseline,
-/// two copies of the coordinates, took 0.67 instead of 0.42 ms a step on DBDB at 0.005 m until glibc's
-/// allocator happened to hold freed pages of that size).
+/// v = values (a sized range), keeping v's storage where they fit and growing it by 1/8 more than needed
+/// where not. For per-step copies of a set that grows a few rows a step (splitting): `assign` reallocates to
+/// the exact size, so each step's copy went to fresh, unfaulted pages (measured: cell_sort's displacement
+/// baseline, two copies of the coordinates, took 0.67 instead of 0.42 ms a step on DBDB at 0.005 m until
+/// glibc's allocator happened to hold freed pages of that size).
 template <class T, class Range>
 void assign_keeping_room(std::vector<T>& v, const Range& values) {
   reserve_with_room(v, values.size());
