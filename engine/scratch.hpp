@@ -86,14 +86,14 @@ class scratch_vector {
   std::size_t slot_;
 };
 
-/// Where v cannot hold n elements, its storage is replaced by an empty one with room for n + n/8. Its values
-/// are dropped, so this is for a caller that then assigns every element (the two below).
-template <class T>
-void reserve_with_room(std::vector<T>& v, std::size_t n) {
+/// Where v cannot hold n elements, its storage is freed first and allocated anew with room for n + n/8 (left
+/// untouched, so not resident until written). Its values are dropped, so this is for a caller that then writes
+/// every element (the two below, a neighbour list's fill).
+template <class T, class A>
+void reserve_with_room(std::vector<T, A>& v, std::size_t n) {
   if (v.capacity() >= n) return;
-  std::vector<T> grown;
-  grown.reserve(n + n / 8);
-  v.swap(grown);
+  std::vector<T, A>().swap(v);
+  v.reserve(n + n / 8);
 }
 /// v = values (a sized range), keeping v's storage where they fit and growing it by 1/8 more than needed
 /// where not. For per-step copies of a set that grows a few rows a step (splitting): `assign` reallocates to

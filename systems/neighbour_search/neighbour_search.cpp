@@ -207,8 +207,7 @@ void neighbour_builder::build(engine::parallel& par, const point_cloud& src, con
     // particles a transient of both buffers, 100 B per particle of peak resident memory).
     const std::size_t need = region_[nblocks];
     if (out.index.capacity() < need) {
-      decltype(out.index)().swap(out.index);
-      out.index.reserve(need + need / 8);
+      engine::reserve_with_room(out.index, need);
       advise_huge_pages(out.index.data(), out.index.capacity() * sizeof(std::uint32_t));
     }
     if (out.index.size() < need) out.index.resize(need);
