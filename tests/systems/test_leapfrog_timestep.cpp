@@ -14,6 +14,7 @@
 
 #include "engine/error.hpp"
 #include "engine/profiler.hpp"
+#include "systems/boundaries/virtual_images.hpp"
 #include "systems/boundaries/wall_grid.hpp"
 #include "systems/integration/leapfrog.hpp"
 #include "systems/timestep/cfl_timestep.hpp"
@@ -248,6 +249,86 @@ TEST_CASE("cfl_timestep takes the minimum over particles and names the particle 
     const auto msg = error_of([&] { cfl.s->run_step(w); });
     CAPTURE(msg);
     CHECK(msg.find("id " + std::to_string(id)) != std::string::npos);
+  }
+}
+
+TEST_CASE("cfl_timestep's wall term: the least over rows and mirror images, rows far from binding skipped exactly") {
+  // Fluid in front of a straight wall (x = 0, virtual particles 0.01 m apart) with random states, some particles
+  // nearly on the wall and fast: τ_wall = 0.5 r/(|u·e| + 10⁻¹⁰) over each row's images (scheme.md §13) binds in
+  // some draws, the flow term in others. The system evaluates a row's images only where a lower bound of them
+  // does not clear its block's least flow term; the step must be the brute-force least over every row and image,
+  // and 0.4 times it exactly where it is set by the same term (tolerance: the flow term's rounding, vector
+  // against scalar; 1e-12 relative [float: 1e-6]).
+  const double tol = sizeof(real) == 8 ? 1e-12 : 1e-6;
+  for (auto [backend, threads] : test::all_runs()) {
+    CAPTURE(engine::backend_name(backend));
+    CAPTURE(threads);
+    int wall_bound = 0, flow_bound = 0;
+    for (unsigned seed = 1; seed <= 12; ++seed) {
+      CAPTURE(seed);
+      engine::world w;
+      auto& st = test::put_settings(w, {});
+      const std::size_t nv = 201, m = 3000;
+      auto& vs = test::add_virtual(w, nv);
+      for (std::size_t k = 0; k < nv; ++k) {
+        vs.get<position_x>()[k] = 0;
+        vs.get<position_y>()[k] = static_cast<real>(-1 + 0.01 * static_cast<double>(k));
+        vs.get<normal_x>()[k] = 1;
+        vs.get<wall_spacing>()[k] = real(0.01);
+        vs.get<smoothing_length>()[k] = real(0.012);
+      }
+      auto& f = test::add_fluid(w, m);
+      std::mt19937 rng(seed);
+      std::uniform_real_distribution<double> p(0, 1);
+      // Every other draw keeps the particles 6 mm or more from the wall and slower: rows with images whose term
+      // does not bind.
+      const double near = seed % 2 ? 0.0002 : 0.006, speed = seed % 2 ? 3 : 1;
+      for (std::size_t i = 0; i < m; ++i) {
+        f.get<position_x>()[i] = static_cast<real>(near + 0.08 * p(rng) * p(rng));
+        f.get<position_y>()[i] = static_cast<real>(1.8 * p(rng) - 0.9);
+        f.get<velocity_x>()[i] = static_cast<real>(speed * (2 * p(rng) - 1));
+        f.get<velocity_y>()[i] = static_cast<real>(speed * (2 * p(rng) - 1));
+        f.get<depth>()[i] = static_cast<real>(0.05 + 0.5 * p(rng));
+        f.get<smoothing_length>()[i] = f.get<reference_smoothing_length>()[i] =
+            f.get<search_smoothing_length>()[i] = static_cast<real>(0.008 + 0.008 * p(rng));
+      }
+      // The time step comes before the search in a step: a search-only step first builds the list it reads.
+      engine::pipeline search, pl;
+      test::add_search(search, st, true, false);
+      test::run_pipeline(w, search, backend, threads);
+      test::add_search(pl, st, true, false);
+      pl.emplace<systems::cfl_timestep>(true);
+      test::run_pipeline(w, pl, backend, threads);
+      // Brute force over the rows (the search may have reordered them) and every image of their virtual
+      // neighbours, through the same image construction.
+      const auto& fv = w.get<engine::neighbour_list>(neighbours::fluid_virtual);
+      const auto x = f.get<position_x>(), y = f.get<position_y>(), u = f.get<velocity_x>(), v = f.get<velocity_y>();
+      const auto d = f.get<depth>(), h = f.get<smoothing_length>(), h0 = f.get<reference_smoothing_length>();
+      const systems::virtual_view vv{vs.get<position_x>(), vs.get<position_y>(), vs.get<normal_x>(),
+                                     vs.get<normal_y>(), vs.get<wall_spacing>(), vs.get<wall_corner_start>(),
+                                     vs.get<wall_corner_end>(), 2};
+      double best = std::numeric_limits<double>::infinity();
+      bool by_wall = false;
+      for (std::size_t i = 0; i < f.size(); ++i) {
+        const double flow = h[i] / (std::hypot(double(u[i]), double(v[i])) + std::sqrt(9.81 * d[i]));
+        double t = flow;
+        const systems::image_source src{x[i], y[i], u[i], v[i], h[i], h0[i], 0};
+        systems::for_each_image(vv, fv, i, src, 0, [&](const systems::mirror_image& im) {
+          const real r = im.r_seed;
+          if (r >= st.support * h[i] || r <= real(1e-9)) return;
+          t = std::min(t, double(real(0.5) * r / (std::abs(u[i] * im.ex_seed + v[i] * im.ey_seed) + real(1e-10))));
+        });
+        if (t < best) {
+          best = t;
+          by_wall = t < flow;
+        }
+      }
+      (by_wall ? wall_bound : flow_bound) += 1;
+      CHECK(w.clock().dt == doctest::Approx(0.4 * best).epsilon(tol));
+    }
+    // Both kinds of draw occurred, so both paths were checked.
+    CHECK(wall_bound >= 3);
+    CHECK(flow_bound >= 3);
   }
 }
 
