@@ -62,10 +62,6 @@ void cfl_timestep::declare(engine::access& a) const {
   }
 }
 
-// GCC 12 warns that _mm512_sqrt_pd's deliberately undefined pass-through operand (_mm512_undefined_pd) may be
-// used uninitialised where the lane-wise square roots below are inlined: a known false positive (all lanes set).
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
 void cfl_timestep::run(engine::step_context& ctx) {
   const auto& st = ctx.read_resource<solver_settings>(settings_resource);
   auto u = ctx.read<velocity_x>("fluid");
@@ -181,7 +177,5 @@ void cfl_timestep::run(engine::step_context& ctx) {
   else if (to_stop > 0 && to_stop - dt < 0.01 * dt) dt = to_stop;
   clock.dt = dt;
 }
-
-#pragma GCC diagnostic pop
 
 }  // namespace swsph::systems
