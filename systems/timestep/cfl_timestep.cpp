@@ -124,7 +124,8 @@ void cfl_timestep::run(engine::step_context& ctx) {
             real t_of[engine::lanes], speed_of[engine::lanes];
             t.copy_to(t_of, engine::stdx::element_aligned);
             speed.copy_to(speed_of, engine::stdx::element_aligned);
-            const real least = engine::stdx::hmin(t);  // the block's least flow term: at most the least t of all rows
+            // The block's least flow term: no less than the least t of all rows.
+            const real least = engine::stdx::hmin(t);
             for (std::size_t l = 0; l < count; ++l) {
               const std::size_t i = i0 + l;
               if (!wall_term_may_bind(vv, *fv, i, x[i], y[i], speed_of[l], least)) continue;
