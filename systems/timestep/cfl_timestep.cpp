@@ -112,31 +112,28 @@ void cfl_timestep::run(engine::step_context& ctx) {
           const vreal len = bed_len > 0 ? engine::select(vreal(bed_len) < hb, vreal(bed_len), hb) : hb;
           const vreal wave = sqrt(g * engine::select(db < vreal(0), vreal(0), db));
           const vreal flow = len / (speed + wave);
-          // The rows past n (the last block's) as +∞: never the least.
           vreal t = flow;
-          if (count < engine::lanes) {
-            real t_of[engine::lanes];
-            t.copy_to(t_of, engine::stdx::element_aligned);
-            std::fill(t_of + count, t_of + engine::lanes, inf);
-            t.copy_from(t_of, engine::stdx::element_aligned);
-          }
-          if (fv && fv->offset[i0] != fv->offset[i0 + count]) {
+          const bool images = fv && fv->offset[i0] != fv->offset[i0 + count];
+          if (count < engine::lanes || images) {
             real t_of[engine::lanes], speed_of[engine::lanes];
             t.copy_to(t_of, engine::stdx::element_aligned);
-            speed.copy_to(speed_of, engine::stdx::element_aligned);
-            // The block's least flow term: no less than the least t of all rows.
-            const real least = engine::stdx::hmin(t);
-            for (std::size_t l = 0; l < count; ++l) {
-              const std::size_t i = i0 + l;
-              if (!wall_term_may_bind(vv, *fv, i, x[i], y[i], speed_of[l], least)) continue;
-              const image_source src{x[i], y[i], u[i], v[i], h[i], h0[i], 0};
-              for_each_image(vv, *fv, i, src, 0, [&](const mirror_image& im) {
-                // The seed's image position (scheme.md §15): half the distance to it is the distance to the wall.
-                const real r = im.r_seed;
-                if (r >= kappa * h[i] || r <= real(1e-9)) return;
-                const real t_wall = real(0.5) * r / (std::abs(u[i] * im.ex_seed + v[i] * im.ey_seed) + real(1e-10));
-                t_of[l] = std::min(t_of[l], t_wall);
-              });
+            std::fill(t_of + count, t_of + engine::lanes, inf);  // the rows past n as +∞: never the least
+            if (images) {
+              speed.copy_to(speed_of, engine::stdx::element_aligned);
+              // The block's least flow term: no less than the least t of all rows.
+              const real least = *std::min_element(t_of, t_of + engine::lanes);
+              for (std::size_t l = 0; l < count; ++l) {
+                const std::size_t i = i0 + l;
+                if (!wall_term_may_bind(vv, *fv, i, x[i], y[i], speed_of[l], least)) continue;
+                const image_source src{x[i], y[i], u[i], v[i], h[i], h0[i], 0};
+                for_each_image(vv, *fv, i, src, 0, [&](const mirror_image& im) {
+                  // The seed's image position (scheme.md §15): half the distance to it is the distance to the wall.
+                  const real r = im.r_seed;
+                  if (r >= kappa * h[i] || r <= real(1e-9)) return;
+                  const real t_wall = real(0.5) * r / (std::abs(u[i] * im.ex_seed + v[i] * im.ey_seed) + real(1e-10));
+                  t_of[l] = std::min(t_of[l], t_wall);
+                });
+              }
             }
             t.copy_from(t_of, engine::stdx::element_aligned);
           }
