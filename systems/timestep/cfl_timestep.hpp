@@ -22,7 +22,7 @@
 /// Cost: the flow term is taken a lane-width block of rows at a time; a row's images are built only where a lower
 /// bound of its wall term (each image at least as far as its virtual particle, |u·e| ≤ |u|) does not clear its
 /// block's least flow term, which leaves the step and the counters exactly as they were. On DBDB at 0.005 m, 2 340
-/// of the 39 851 rows have images and 28 a step need them: 0.50 → 0.12 ms a step at 1 thread.
+/// of the 39 851 rows have images and 28 a step need them: 0.50 → 0.11 ms a step at 1 thread (TBB, 2 threads: 0.12).
 /// Phase:  timestep.   Timing group: A(t).
 /// Choices (scheme.md §13, §21.6-7): τ_wall is the time to cover half the distance to an image (the code's
 /// 0.5 r/(|u·x| + 10⁻¹⁰) has units s/m); a step is never of zero length (the code takes a zero step before
